@@ -1,0 +1,28 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * moves: the vertex move and the bond flip: propose, check, evaluate the local energy change, accept or
+ * restore. Counts outcomes in v->count. Allocates nothing. */
+#ifndef TS_CORE_MOVES_H
+#define TS_CORE_MOVES_H
+
+#include "vesicle.h"
+
+/* Outcome details of the last move, for tests. */
+typedef struct ts_move_info {
+    double dE;        /* energy change including active work (what Metropolis saw) */
+    double work;      /* f g (e . dx) of the move (0 for flips) */
+    double dx[3];
+} ts_move_info;
+
+/* One vertex-move attempt on vertex i with a displacement drawn from rng (reference-model.md §5). */
+ts_move_result ts_move_vertex(ts_vesicle *v, int32_t i, ts_rng *rng, ts_move_info *info);
+
+/* The same with a given displacement; u is the uniform for Metropolis (used only if dE > 0; pass a
+ * value < 0 to always accept a move that passes the hard checks, > 1 to always reject). */
+ts_move_result ts_move_vertex_by(ts_vesicle *v, int32_t i, const double dx[3], double u,
+                                 ts_move_info *info);
+
+/* One bond-flip attempt on bond b (reference-model.md §6). */
+ts_move_result ts_move_flip(ts_vesicle *v, int32_t b, ts_rng *rng, ts_move_info *info);
+ts_move_result ts_move_flip_u(ts_vesicle *v, int32_t b, double u, ts_move_info *info);
+
+#endif

@@ -1,0 +1,76 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+#include "params.h"
+
+#include <stdio.h>
+#include <string.h>
+
+void ts_params_defaults(ts_params *p)
+{
+    memset(p, 0, sizeof *p);
+    p->nshell = 10;
+    p->dmax = 1.7;
+    p->dmin_interspecies = 1.2;
+    p->stepsize = 0.15;
+    p->scheme = TS_SCHEME_COTAN;
+    p->curvature_model = 0;
+    p->kappa = 20.0;
+    p->kappa2 = 0.0;
+    p->ncmc = 50;
+    p->c0 = 0.5;
+    p->w = 1.5;
+    p->f = 0.7;
+    p->force_model = TS_FORCE_NORMAL;
+    p->vicsek_strength = 0.1;
+    p->vicsek_radius = 1.0;
+    p->bond_model = 0;
+    p->pressure_on = false;
+    p->pressure = 0.0;
+    p->constvol = 0;
+    p->constvolprecision = 0.0;
+    p->constarea = 0;
+    p->stretch_on = false;
+    p->xkA0 = 1.0;
+    p->adhesion_model = TS_ADH_NONE; /* FIX: the reference's code default 1 is a hazard (§4.3) */
+    p->adhesion_on = false;
+    p->adhesion_cutoff = 15.0;
+    p->adhesion_strength = 1000.0;
+    p->adhesion_radius = 1000.0;
+    p->z_adhesion = 1000.0;
+    p->allow_xy_movement = false;
+    p->force_balance_z = false;
+    p->mcsweeps = 200000;
+    p->inititer = 0;
+    p->iterations = 100;
+    p->quiet = false;
+    p->seed = 0;
+    p->nxmax = p->nymax = p->nzmax = 100;
+}
+
+void ts_params_legacy_species(ts_params *p)
+{
+    ts_species *bare = &p->species[0];
+    memset(bare, 0, sizeof *bare);
+    snprintf(bare->name, sizeof bare->name, "membrane");
+    bare->type = TS_TYPE_BARE;
+    bare->kappa = p->kappa;
+    bare->adhesion = p->adhesion_strength;
+    bare->force_model = p->force_model;
+
+    ts_species *cmc = &p->species[1];
+    memset(cmc, 0, sizeof *cmc);
+    snprintf(cmc->name, sizeof cmc->name, "cmc");
+    cmc->type = TS_TYPE_CMC;
+    cmc->c0 = p->c0;
+    cmc->w = p->w;
+    cmc->f = p->f;
+    cmc->kappa = p->kappa;
+    cmc->kappa2 = p->kappa2;
+    cmc->adhesion = p->adhesion_strength;
+    cmc->force_model = p->force_model;
+    cmc->vicsek_strength = p->vicsek_strength;
+    cmc->vicsek_radius = p->vicsek_radius;
+
+    p->nspecies = 2;
+    p->species_count[0] = 0; /* the rest */
+    p->species_count[1] = p->ncmc;
+}

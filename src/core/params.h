@@ -1,0 +1,121 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * params: plain parameter structs of the model. Filled by io/tape.c (or tests), read by core.
+ * Nothing here knows about files or libconfuse. Units: lengths in l_min, energies in k_BT. */
+#ifndef TS_CORE_PARAMS_H
+#define TS_CORE_PARAMS_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+/* Vertex type bits, as in the field's simulator (reference-model.md §2.1). */
+enum {
+    TS_TYPE_BONDING = 1,
+    TS_TYPE_ACTIVE = 2,
+    TS_TYPE_ADHESIVE = 4,
+    TS_TYPE_ANISOTROPIC = 8,
+    TS_TYPE_VICSEK = 32,
+    TS_TYPE_BARE = TS_TYPE_ADHESIVE,                       /* 4 */
+    TS_TYPE_CMC = 1 | 2 | 4 | 8 | 32                       /* 47 */
+};
+
+/* Discrete curvature scheme (issue 6 adds more; TS_SCHEME_COTAN is the field's REF scheme). */
+typedef enum { TS_SCHEME_COTAN = 0 } ts_scheme;
+
+/* Adhesion geometry (tape key type_of_adhesion_model). */
+typedef enum {
+    TS_ADH_NONE = 0,
+    TS_ADH_STEP = 1,      /* flat substrate, step potential */
+    TS_ADH_PARABOLIC = 2, /* flat substrate, parabolic well (FIX: a true potential) */
+    TS_ADH_SPHERE = 3,    /* spherical substrate, step potential */
+    TS_ADH_CYLINDER = 4   /* cylindrical substrate (axis along y), step potential */
+} ts_adhesion_model;
+
+/* Force models (reference-model.md §8). Only TS_FORCE_NORMAL is implemented in the core issue. */
+typedef enum {
+    TS_FORCE_NORMAL = 0,
+    TS_FORCE_NONACTIVE_FRACTION = 1,
+    TS_FORCE_PROPORTIONAL = 2,
+    TS_FORCE_DISABLING = 3,
+    TS_FORCE_VICSEK = 16,
+    TS_FORCE_VICSEK_INVERSE = 17
+} ts_force_model;
+
+#define TS_MAX_SPECIES 8
+
+/* One kind of vertex. Species 0 is always the bare membrane. */
+typedef struct ts_species {
+    char name[32];
+    uint8_t type;          /* TS_TYPE_* bits */
+    double c0;             /* spontaneous curvature C0 (preferred C1+C2) */
+    double w;              /* binding strength */
+    double f;              /* active force magnitude (>0 pushes outwards) */
+    double kappa;          /* bending modulus */
+    double kappa2;         /* excess Gaussian modulus */
+    double adhesion;       /* adhesion energy ad_w */
+    int force_model;       /* ts_force_model */
+    double vicsek_strength;
+    double vicsek_radius;  /* hops */
+} ts_species;
+
+typedef struct ts_params {
+    /* mesh and moves */
+    int nshell;               /* N = 5 nshell^2 + 2 */
+    double dmax;              /* maximal bond length (not squared) */
+    double dmin_interspecies; /* accepted, unused (no polymers) */
+    double stepsize;          /* maximal displacement of a vertex move */
+    ts_scheme scheme;
+    int curvature_model;      /* 0 mean only, 1 Gaussian for anisotropic CMC, 2 K for all (energy anisotropic) */
+
+    /* membrane defaults (bare vertices) */
+    double kappa;             /* xk0 */
+    double kappa2;            /* xk2, given to CMC only */
+
+    /* CMC population (legacy single-species keys) */
+    int ncmc;                 /* number_of_vertices_with_c0 */
+    double c0, w, f;
+    int force_model;
+    double vicsek_strength, vicsek_radius;
+    int bond_model;           /* 0: mean w of bonding pairs; 1: requires identical type */
+
+    /* species table: filled from the legacy keys when nspecies == 0 at vesicle creation */
+    int nspecies;
+    ts_species species[TS_MAX_SPECIES];
+    int species_count[TS_MAX_SPECIES]; /* vertices of each species at creation (species 0: the rest) */
+
+    /* pressure and constraints */
+    bool pressure_on;         /* pswitch */
+    double pressure;          /* p_in - p_out */
+    int constvol;             /* 0 off, 2 tolerance */
+    double constvolprecision; /* accepted, unused (mode 1 refused) */
+    int constarea;            /* 0 off, 2 tolerance */
+    bool stretch_on;          /* stretchswitch */
+    double xkA0;              /* stretching modulus */
+
+    /* adhesion */
+    int adhesion_model;       /* ts_adhesion_model */
+    bool adhesion_on;         /* adhesion_switch: energy, hard floor and z fixed in centring */
+    double adhesion_cutoff;   /* dz */
+    double adhesion_strength; /* ad_w given to every vertex */
+    double adhesion_radius;   /* r for sphere/cylinder */
+    double z_adhesion;        /* substrate height z0 */
+
+    bool allow_xy_movement;   /* 1 = never recentre */
+    bool force_balance_z;     /* force_balance_along_z_axis (issue 4) */
+
+    /* run control (read by the run loop in app/, not by the core) */
+    long mcsweeps;
+    long inititer;
+    long iterations;
+    bool quiet;
+    uint64_t seed;            /* random_seed; 0 = from the clock (resolved before the run starts) */
+    int spherical_harmonics_coefficients; /* accepted, unused */
+    int nxmax, nymax, nzmax;  /* accepted, unused: the spatial hash has no box */
+} ts_params;
+
+/* Fill p with the defaults documented in docs/tape.md (the reference's code defaults, adhesion off). */
+void ts_params_defaults(ts_params *p);
+
+/* Derive p->species[] from the legacy single-species keys: species 0 bare, species 1 CMC. */
+void ts_params_legacy_species(ts_params *p);
+
+#endif

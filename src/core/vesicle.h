@@ -1,0 +1,98 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * vesicle: the complete simulation state of one run: mesh, per-vertex properties, cached geometry and
+ * energies, running totals, move counters and the spatial hash. Plain arrays by index, so a checkpoint
+ * is a set of arrays and nothing needs pointer fix-up. Never prints, opens files or exits. */
+#ifndef TS_CORE_VESICLE_H
+#define TS_CORE_VESICLE_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "mesh.h"
+#include "params.h"
+#include "spatial.h"
+
+typedef struct ts_rng ts_rng;
+
+/* Why a move was rejected (or accepted). */
+typedef enum {
+    TS_MOVE_ACCEPTED = 0,
+    TS_REJ_BOND_LENGTH,   /* vertex: a bond outside (1, dmax]; flip: new bond longer than dmax */
+    TS_REJ_SELF_AVOID,    /* vertex: another vertex within distance 1 */
+    TS_REJ_FLOOR,         /* vertex: below the adhesion floor */
+    TS_REJ_TOPOLOGY,      /* flip: end vertices already neighbours */
+    TS_REJ_VALENCE,       /* flip: valence would leave [TS_MIN_VALENCE, TS_MAX_VALENCE] */
+    TS_REJ_VOLUME,        /* constvolswitch = 2 tolerance */
+    TS_REJ_AREA,          /* constareaswitch = 2 tolerance */
+    TS_REJ_NONFINITE,     /* the energy change was NaN or infinite (FIX D3) */
+    TS_REJ_METROPOLIS,
+    TS_REJ_COUNT
+} ts_move_result;
+
+typedef struct ts_counters {
+    uint64_t vertex_attempts;
+    uint64_t vertex_result[TS_REJ_COUNT];
+    uint64_t flip_attempts;
+    uint64_t flip_result[TS_REJ_COUNT];
+    double work;          /* active work done on accepted moves, sum of f g (e . dx) */
+} ts_counters;
+
+typedef struct ts_vesicle {
+    ts_mesh m;
+    ts_params p;           /* copy of the parameters in force */
+
+    /* per-vertex properties (set at creation from species, or by a restore) */
+    uint8_t *species;
+    uint8_t *type;
+    double *c0, *w, *f, *kappa, *kappa2, *adw;
+
+    /* per-vertex caches */
+    double *area;          /* vertex (dual) area A_i */
+    double *curv;          /* integrated signed mean curvature A_i (C1 + C2) */
+    double *gauss;         /* Gaussian curvature K_i (only with curvature_model 1/2) */
+    double (*normal)[3];   /* outward unit normal */
+    double *ebend;         /* bending energy (kappa/2)(C1+C2-c0)^2 A (+ Gaussian term) */
+    double (*fdir)[3];     /* active force direction times inhibition, accepted state */
+    double *eadh;          /* adhesion energy */
+
+    /* per-triangle caches */
+    double (*tnormal)[3];  /* inward unit normal */
+    double *tarea;
+    double *tvol;          /* signed volume of the tetrahedron with the origin */
+    double (*tcot)[3];     /* cotangent of the angle at corner k */
+    double (*tangle)[3];   /* corner angles (only with curvature_model 1/2) */
+    double *estretch;      /* stretching energy */
+
+    /* per-bond */
+    double *ebind;
+
+    /* running totals and constraint targets */
+    double volume, total_area;
+    double V0, A0, epsvol, epsarea;
+    double stretch_a0;     /* reference triangle area of the stretching term */
+    double fz_total;       /* sum over active vertices of f g e_z, accepted state (force balance, FIX D10) */
+
+    ts_counters count;
+    ts_spatial grid;
+} ts_vesicle;
+
+/* Create a vesicle from parameters: bipyramid mesh, CMC placement with the run's RNG (species counts
+ * from p), all caches computed. Returns 0 on success, -1 on allocation failure, -2 on bad parameters. */
+int ts_vesicle_create(ts_vesicle *v, const ts_params *p, ts_rng *rng);
+
+/* Allocate all arrays for a mesh of nv vertices (for restores). Caches are left zero. */
+int ts_vesicle_alloc(ts_vesicle *v, const ts_params *p, int32_t nv);
+void ts_vesicle_free(ts_vesicle *v);
+
+/* Apply species s's properties to vertex i. */
+void ts_vesicle_set_species(ts_vesicle *v, int32_t i, int s);
+
+/* Recompute every cache (triangles, vertices, bonds, adhesion, stretching) and the totals from the
+ * positions, topology and properties; rebuild the spatial hash. 0 on success, -1 on OOM. */
+int ts_vesicle_refresh(ts_vesicle *v);
+
+/* Set the constraint targets V0, A0 and the tolerances epsvol, epsarea from the current V and A
+ * (reference-model.md §4.5). */
+void ts_vesicle_set_targets(ts_vesicle *v);
+
+#endif
