@@ -1,0 +1,67 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Determinism: a golden hash of the state after K sweeps from a fixed seed (positions, topology and
+ * species), the same seed twice gives the same bits, and different seeds give different CMC placement
+ * and trajectories. If the golden hash changes, the trajectory of every tape has changed: say so in the
+ * commit and update the value deliberately. */
+#include <stdio.h>
+#include <string.h>
+
+#include "harness.h"
+#include "rng.h"
+#include "sweep.h"
+#include "vesicle.h"
+
+static uint64_t fnv(uint64_t h, const void *p, size_t n)
+{
+    const unsigned char *c = p;
+    for (size_t i = 0; i < n; i++) h = (h ^ c[i]) * 0x100000001b3ull;
+    return h;
+}
+
+static uint64_t state_hash(const ts_vesicle *v)
+{
+    uint64_t h = 0xcbf29ce484222325ull;
+    h = fnv(h, v->m.x, sizeof(double) * 3 * (size_t)v->m.nv);
+    h = fnv(h, v->m.nn, sizeof(int32_t) * (size_t)v->m.nv);
+    h = fnv(h, v->m.ring, sizeof(int32_t) * TS_MAX_VALENCE * (size_t)v->m.nv);
+    h = fnv(h, v->m.bond, sizeof(int32_t) * 2 * (size_t)v->m.nb);
+    h = fnv(h, v->species, (size_t)v->m.nv);
+    return h;
+}
+
+static uint64_t run(uint64_t seed, int sweeps, double f)
+{
+    ts_params p;
+    ts_params_defaults(&p);
+    p.nshell = 6;
+    p.ncmc = 40;
+    p.c0 = 1.0;
+    p.w = 1.0;
+    p.f = f;
+    p.kappa = 20;
+    ts_rng *rng = ts_rng_create(seed);
+    ts_vesicle v;
+    if (ts_vesicle_create(&v, &p, rng) != 0) return 0;
+    for (int s = 0; s < sweeps; s++) ts_sweep(&v, rng);
+    uint64_t h = state_hash(&v);
+    ts_vesicle_free(&v);
+    ts_rng_destroy(rng);
+    return h;
+}
+
+static void golden_hash(void)
+{
+    uint64_t passive = run(42, 50, 0.0), active = run(42, 50, 1.0);
+    fprintf(stderr, "  passive %016llx active %016llx\n", (unsigned long long)passive, (unsigned long long)active);
+    CHECK(passive == 0xdddc0705f045b884ull);
+    CHECK(active == 0xc755e8aafb3fc998ull);
+}
+
+static void same_seed_same_bits(void)
+{
+    CHECK(run(7, 20, 1.0) == run(7, 20, 1.0));
+    CHECK(run(7, 20, 1.0) != run(8, 20, 1.0));
+    CHECK(run(7, 0, 1.0) != run(8, 0, 1.0)); /* placement depends on the seed (FIX D1) */
+}
+
+TEST_MAIN("determinism", golden_hash, same_seed_same_bits)
