@@ -20,17 +20,6 @@ double ts_energy_bending(const ts_vesicle *v, int32_t i)
     return e;
 }
 
-double ts_energy_binding(const ts_vesicle *v, int32_t a, int32_t b)
-{
-    if (!(v->type[a] & TS_TYPE_BONDING)) return 0.0;
-    if (v->p.bond_model == 0) {
-        if (!(v->type[b] & TS_TYPE_BONDING)) return 0.0;
-    } else if (v->type[a] != v->type[b]) {
-        return 0.0; /* bond_model 1: exclusive binding between identical types */
-    }
-    return -0.5 * (v->w[a] + v->w[b]);
-}
-
 /* Distance of x from the substrate surface (signed: > 0 outside) for the sphere and cylinder models. */
 static double substrate_distance(const ts_params *p, const double x[3])
 {
@@ -82,39 +71,6 @@ double ts_energy_stretching(const ts_vesicle *v, double a)
 {
     double r = a / v->stretch_a0 - 1.0;
     return 0.5 * v->p.xkA0 * r * r;
-}
-
-bool ts_energy_force_direction(const ts_vesicle *v, int32_t i, double dir[3])
-{
-    if (!(v->type[i] & TS_TYPE_ACTIVE) || fabs(v->f[i]) < 1e-15) return false;
-    const ts_mesh *m = &v->m;
-    int model = v->p.species[v->species[i]].force_model;
-    double g = 1.0;
-    int nn = m->nn[i];
-    switch (model) {
-    case TS_FORCE_NONACTIVE_FRACTION: { /* reference model 1: fraction of non-active neighbours */
-        int c = 0;
-        for (int j = 0; j < nn; j++) c += !(v->type[m->ring[i][j]] & TS_TYPE_ACTIVE);
-        g = (double)c / nn;
-        break;
-    }
-    case TS_FORCE_PROPORTIONAL: { /* paper Eq. 4: fraction of non-concave neighbours */
-        int c = 0;
-        for (int j = 0; j < nn; j++) c += v->c0[m->ring[i][j]] > -1e-15;
-        g = (double)c / nn;
-        break;
-    }
-    case TS_FORCE_DISABLING: /* paper Eq. 5: off if any neighbour is concave */
-        for (int j = 0; j < nn; j++)
-            if (v->c0[m->ring[i][j]] < -1e-15) g = 0.0;
-        break;
-    default:
-        break;
-    }
-    dir[0] = g * v->normal[i][0];
-    dir[1] = g * v->normal[i][1];
-    dir[2] = g * v->normal[i][2];
-    return true;
 }
 
 void ts_energy_sum(const ts_vesicle *v, ts_energy *e)
