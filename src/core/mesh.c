@@ -38,14 +38,6 @@ void ts_mesh_free(ts_mesh *m)
     memset(m, 0, sizeof *m);
 }
 
-int ts_mesh_ring_index(const ts_mesh *m, int32_t v, int32_t u)
-{
-    const int32_t *r = m->ring[v];
-    for (int j = 0; j < m->nn[v]; j++)
-        if (r[j] == u) return j;
-    return -1;
-}
-
 /* Sort the neighbours of v so that consecutive (a, b) satisfy (a - v) x (b - v) . out < 0, i.e. the
  * ring runs clockwise seen from outside; out is the outward direction (here the position itself,
  * since the bipyramid is star-shaped about the origin). Then rotate so the ring starts at its

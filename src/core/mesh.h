@@ -41,8 +41,15 @@ int ts_mesh_bipyramid(ts_mesh *m, int nshell);
  * otherwise rebuilt. 0 on success, -1 if the triangles do not form a closed oriented manifold. */
 int ts_mesh_topology_from_triangles(ts_mesh *m);
 
-/* Position of u in the ring of v, or -1. */
-int ts_mesh_ring_index(const ts_mesh *m, int32_t v, int32_t u);
+/* Position of u in the ring of v, or -1. Inline: the bond flip calls it several times per attempt. */
+static inline int ts_mesh_ring_index(const ts_mesh *m, int32_t v, int32_t u)
+{
+    const int32_t *r = m->ring[v];
+    const int n = m->nn[v];
+    for (int j = 0; j < n; j++)
+        if (r[j] == u) return j;
+    return -1;
+}
 
 /* Validator: Euler characteristic 2, ring cyclic order consistent with the triangles, valence within
  * [TS_MIN_VALENCE, TS_MAX_VALENCE], every bond an edge of exactly two triangles, no duplicate bonds,

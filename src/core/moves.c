@@ -1,7 +1,16 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later
- * moves: vertex move (reference-model.md §5) and bond flip (§6). Each move backs up exactly the caches
- * it touches into stack buffers, recomputes them, and either keeps them or copies the backup back.
- * Hard rejections come first and are cheap; no move allocates. */
+ * moves: vertex move (reference-model.md §5) and bond flip (§6). Hard rejections come first and are
+ * cheap; no move allocates.
+ *
+ * The vertex move (cotangent scheme) evaluates the trial state without touching the triangle caches:
+ * the nn star triangles are computed into stack buffers, vertex i's star sum uses them, and each ring
+ * neighbour re-sums its star from the cached per-slot contributions (v->cstar) except for the two
+ * slots it shares with i. Only the per-vertex caches of i and its ring are written in place (the force
+ * direction reads the trial normals from v->normal); they are backed up and restored on rejection, and
+ * the triangle buffers are committed on acceptance. Every floating-point expression and summation
+ * order is that of a full recomputation (geometry.h), so the result has the same bits as the
+ * reference implementation kept below (v->reference_moves), which backs up, recomputes in place and
+ * restores. docs/performance.md has the measurements. */
 #include "moves.h"
 
 #include <math.h>
@@ -66,25 +75,14 @@ static inline bool metropolis_reject(double dE, ts_rng *rng, double u_fixed)
     return exp(-dE) < u;
 }
 
-static ts_move_result vertex_move(ts_vesicle *v, int32_t i, const double dx[3], ts_rng *rng,
-                                  double u_fixed, ts_move_info *info)
+/* ---- vertex move ------------------------------------------------------------------------------- */
+
+/* The hard checks of §5.2 at the trial position xn, in order. */
+static inline ts_move_result vertex_checks(const ts_vesicle *v, int32_t i, const double xn[3])
 {
-    ts_mesh *m = &v->m;
+    const ts_mesh *m = &v->m;
     const ts_params *p = &v->p;
-    v->count.vertex_attempts++;
-    if (info) {
-        info->dE = 0;
-        info->work = 0;
-        memcpy(info->dx, dx, sizeof info->dx);
-    }
-    double *xi = m->x[i];
-    const double xo[3] = {xi[0], xi[1], xi[2]};
-    const double xn[3] = {xo[0] + dx[0], xo[1] + dx[1], xo[2] + dx[2]};
-    ts_move_result r = TS_MOVE_ACCEPTED;
-    if (!isfinite(xn[0]) || !isfinite(xn[1]) || !isfinite(xn[2])) {
-        r = TS_REJ_NONFINITE;
-        goto done;
-    }
+    if (!isfinite(xn[0]) || !isfinite(xn[1]) || !isfinite(xn[2])) return TS_REJ_NONFINITE;
     /* 1. bond lengths in [1, dmax] */
     const int nn = m->nn[i];
     const int32_t *ring = m->ring[i];
@@ -93,33 +91,183 @@ static ts_move_result vertex_move(ts_vesicle *v, int32_t i, const double dx[3], 
         const double *q = m->x[ring[j]];
         double a = q[0] - xn[0], b = q[1] - xn[1], c = q[2] - xn[2];
         double d2 = a * a + b * b + c * c;
-        if (d2 < 1.0 || d2 > dmax2) {
-            r = TS_REJ_BOND_LENGTH;
-            goto done;
-        }
+        if (d2 < 1.0 || d2 > dmax2) return TS_REJ_BOND_LENGTH;
     }
     /* 2. adhesion floor */
-    if (p->adhesion_on && ts_energy_below_floor(v, xn)) {
-        r = TS_REJ_FLOOR;
-        goto done;
-    }
+    if (p->adhesion_on && ts_energy_below_floor(v, xn)) return TS_REJ_FLOOR;
     /* 3. self-avoidance: every other vertex farther than 1 */
-    if (ts_spatial_any_within(&v->grid, (const double (*)[3])m->x, xn, i, 1.0)) {
-        r = TS_REJ_SELF_AVOID;
-        goto done;
+    if (ts_spatial_any_within(&v->grid, (const double (*)[3])m->x, xn, i, 1.0)) return TS_REJ_SELF_AVOID;
+    return TS_MOVE_ACCEPTED;
+}
+
+/* The terms of §5.4 after bending (steps 5-11) given the star sums dV, dA, dS; the curvature caches
+ * of i and its ring hold the trial state. Adds to *dE in the reference's order; returns
+ * TS_MOVE_ACCEPTED if the move goes on to Metropolis. */
+typedef struct vertex_extra {
+    double work, dir[3], eadh_new;
+    bool active;
+} vertex_extra;
+
+static inline ts_move_result vertex_energy_rest(const ts_vesicle *v, int32_t i, const double dx[3],
+                                                const double xn[3], double dV, double dA, double dS,
+                                                double *dE, vertex_extra *ex)
+{
+    const ts_params *p = &v->p;
+    if (p->pressure_on) *dE -= p->pressure * dV;
+    if (p->constarea == 2 && fabs(v->total_area + dA - v->A0) > v->epsarea) return TS_REJ_AREA;
+    if (p->constvol == 2 && fabs(v->volume + dV - v->V0) > v->epsvol) return TS_REJ_VOLUME;
+    /* active work with the trial-state normals (reference §5.4 step 7, D11) */
+    ex->dir[0] = ex->dir[1] = ex->dir[2] = 0;
+    ex->work = 0;
+    ex->active = ts_energy_force_direction(v, i, ex->dir);
+    if (ex->active) {
+        ex->work = v->f[i] * (ex->dir[0] * dx[0] + ex->dir[1] * dx[1] + ex->dir[2] * dx[2]);
+        *dE -= ex->work;
+    }
+    /* force balance along z: uniform body force -F_z/N per vertex (reference §8.6 with FIX D10) */
+    if (p->force_balance_z && v->fz_total > 0) *dE += v->fz_total * dx[2] / v->m.nv;
+    *dE += dS;
+    ex->eadh_new = 0;
+    if (p->adhesion_on) {
+        ex->eadh_new = ts_energy_adhesion(v, i, xn);
+        *dE += ex->eadh_new - v->eadh[i];
+    }
+    return TS_MOVE_ACCEPTED;
+}
+
+/* Bookkeeping of an accepted vertex move that both implementations share. */
+static inline void vertex_accept(ts_vesicle *v, int32_t i, double dV, double dA, const vertex_extra *ex)
+{
+    ts_spatial_update(&v->grid, (const double (*)[3])v->m.x, i);
+    v->volume += dV;
+    v->total_area += dA;
+    if (v->p.adhesion_on) v->eadh[i] = ex->eadh_new;
+    if (ex->active) {
+        v->fz_total += v->f[i] * (ex->dir[2] - v->fdir[i][2]);
+        memcpy(v->fdir[i], ex->dir, sizeof ex->dir);
+        v->count.work += ex->work;
+    }
+}
+
+/* Fast path, cotangent scheme. The vertex is at its trial position; returns the outcome and leaves
+ * the caches accepted or restored (the caller restores the position). */
+static ts_move_result vertex_eval_cotan(ts_vesicle *v, int32_t i, const double dx[3], const double xn[3],
+                                        ts_rng *rng, double u_fixed, ts_move_info *info)
+{
+    ts_mesh *m = &v->m;
+    const ts_params *p = &v->p;
+    const int nn = m->nn[i];
+    const int32_t *ring = m->ring[i], *star = m->star[i];
+    const bool angles_on = ts_geom_needs_angles(v);
+    const double(*x)[3] = (const double(*)[3])m->x;
+
+    /* Trial star triangles, each in its stored corner order as a full recomputation computes them,
+     * with the slot rows of their three corners: corner ci[j] is i, the next corner ring[j] and the
+     * one after it ring[j+1] (star[j] = (i, ring[j], ring[j+1]) up to rotation). */
+    static const int next3[3] = {1, 2, 0}, prev3[3] = {2, 0, 1};
+    ts_tri_geom tg[TS_MAX_VALENCE];
+    double rows[TS_MAX_VALENCE][3][TS_SLOT_LANES];
+    int ci[TS_MAX_VALENCE];
+    double tstretch[TS_MAX_VALENCE];
+    double dV = 0, dA = 0, dS = 0;
+    for (int j = 0; j < nn; j++) {
+        const int32_t t = star[j];
+        const int32_t *T = m->tri[t];
+        ts_geom_tri_compute_rows(x[T[0]], x[T[1]], x[T[2]], angles_on, &tg[j], rows[j]);
+        ci[j] = ts_geom_corner_of(T, i);
+        dV += tg[j].vol - v->tvol[t];
+        dA += tg[j].area - v->tarea[t];
+        if (p->stretch_on) {
+            tstretch[j] = ts_energy_stretching(v, tg[j].area);
+            dS += tstretch[j] - v->estretch[t];
+        }
     }
 
-    /* energy change */
+    vtx_backup vb[TS_MAX_VALENCE + 1];
+    /* vertex i: every slot is a trial triangle */
+    {
+        double acc[TS_SLOT_LANES] = {0, 0, 0, 0, 0, 0, 0, 0};
+        for (int j = 0; j < nn; j++) ts_geom_slot_add(acc, rows[j][ci[j]]);
+        save_vtx(v, i, &vb[0]);
+        ts_geom_vertex_finish(v, i, acc);
+        v->ebend[i] = ts_energy_bending(v, i);
+    }
+    double dE = v->ebend[i] - vb[0].ebend;
+
+    /* Ring neighbour k = ring[j]: with p the position of i in k's ring, slot p of k is i's triangle
+     * star[j-1] = (k, i, ring_k[p+1]) and slot p-1 is star[j] = (k, ring_k[p-1], i); the others are
+     * unchanged and come from the cache. */
+    int slot_a[TS_MAX_VALENCE], slot_b[TS_MAX_VALENCE]; /* k's slots of star[j] and star[j-1] */
+    for (int j = 0; j < nn; j++) {
+        const int32_t k = ring[j];
+        const int jm = j > 0 ? j - 1 : nn - 1;
+        const int nk = m->nn[k];
+        const int qb = ts_mesh_ring_index(m, k, i), qa = qb > 0 ? qb - 1 : nk - 1;
+        const double(*cached)[TS_SLOT_LANES] = (const double(*)[TS_SLOT_LANES])v->cstar[k];
+        const double *row[TS_MAX_VALENCE];
+        for (int q = 0; q < nk; q++) row[q] = cached[q];
+        row[qa] = rows[j][next3[ci[j]]];
+        row[qb] = rows[jm][prev3[ci[jm]]];
+        slot_a[j] = qa;
+        slot_b[j] = qb;
+        double acc[TS_SLOT_LANES] = {0, 0, 0, 0, 0, 0, 0, 0};
+        for (int q = 0; q < nk; q++) ts_geom_slot_add(acc, row[q]);
+        save_vtx(v, k, &vb[j + 1]);
+        ts_geom_vertex_finish(v, k, acc);
+        v->ebend[k] = ts_energy_bending(v, k);
+        dE += v->ebend[k] - vb[j + 1].ebend;
+    }
+
+    vertex_extra ex;
+    ts_move_result r = vertex_energy_rest(v, i, dx, xn, dV, dA, dS, &dE, &ex);
+    if (r == TS_MOVE_ACCEPTED) {
+        if (info) {
+            info->dE = dE;
+            info->work = ex.work;
+        }
+        if (!isfinite(dE)) r = TS_REJ_NONFINITE;
+        else if (metropolis_reject(dE, rng, u_fixed)) r = TS_REJ_METROPOLIS;
+    }
+    if (r != TS_MOVE_ACCEPTED) {
+        load_vtx(v, i, &vb[0]);
+        for (int j = 0; j < nn; j++) load_vtx(v, ring[j], &vb[j + 1]);
+        return r;
+    }
+    /* accept: commit the trial triangles and slot rows */
+    for (int j = 0; j < nn; j++) {
+        const int32_t t = star[j];
+        memcpy(v->tnormal[t], tg[j].normal, sizeof tg[j].normal);
+        v->tarea[t] = tg[j].area;
+        v->tvol[t] = tg[j].vol;
+        memcpy(v->tcot[t], tg[j].cot, sizeof tg[j].cot);
+        if (angles_on) memcpy(v->tangle[t], tg[j].angle, sizeof tg[j].angle);
+        if (p->stretch_on) v->estretch[t] = tstretch[j];
+    }
+    for (int j = 0; j < nn; j++) {
+        const int jm = j > 0 ? j - 1 : nn - 1;
+        memcpy(v->cstar[i][j], rows[j][ci[j]], sizeof rows[j][0]);
+        double(*ck)[TS_SLOT_LANES] = v->cstar[ring[j]];
+        memcpy(ck[slot_a[j]], rows[j][next3[ci[j]]], sizeof rows[j][0]);
+        memcpy(ck[slot_b[j]], rows[jm][prev3[ci[jm]]], sizeof rows[j][0]);
+    }
+    vertex_accept(v, i, dV, dA, &ex);
+    return TS_MOVE_ACCEPTED;
+}
+
+/* Reference path (any scheme): back up the star's caches, recompute them in place, restore on
+ * rejection. Kept for schemes without a fast path and to test that the fast path has the same bits. */
+static ts_move_result vertex_eval_reference(ts_vesicle *v, int32_t i, const double dx[3], const double xo[3],
+                                            const double xn[3], ts_rng *rng, double u_fixed, ts_move_info *info)
+{
+    ts_mesh *m = &v->m;
+    const ts_params *p = &v->p;
+    const int nn = m->nn[i];
+    const int32_t *ring = m->ring[i], *star = m->star[i];
     tri_backup tb[TS_MAX_VALENCE];
     vtx_backup vb[TS_MAX_VALENCE + 1];
-    const int32_t *star = m->star[i];
     for (int j = 0; j < nn; j++) save_tri(v, star[j], &tb[j]);
     save_vtx(v, i, &vb[0]);
     for (int j = 0; j < nn; j++) save_vtx(v, ring[j], &vb[j + 1]);
-
-    xi[0] = xn[0];
-    xi[1] = xn[1];
-    xi[2] = xn[2];
     double dV = 0, dA = 0, dS = 0;
     for (int j = 0; j < nn; j++) {
         int32_t t = star[j];
@@ -140,62 +288,62 @@ static ts_move_result vertex_move(ts_vesicle *v, int32_t i, const double dx[3], 
         v->ebend[k] = ts_energy_bending(v, k);
         dE += v->ebend[k] - vb[j + 1].ebend;
     }
-    if (p->pressure_on) dE -= p->pressure * dV;
-    if (p->constarea == 2 && fabs(v->total_area + dA - v->A0) > v->epsarea) {
-        r = TS_REJ_AREA;
-        goto restore;
+    vertex_extra ex;
+    ts_move_result r = vertex_energy_rest(v, i, dx, xn, dV, dA, dS, &dE, &ex);
+    if (r == TS_MOVE_ACCEPTED) {
+        if (info) {
+            info->dE = dE;
+            info->work = ex.work;
+        }
+        if (!isfinite(dE)) r = TS_REJ_NONFINITE;
+        else if (metropolis_reject(dE, rng, u_fixed)) r = TS_REJ_METROPOLIS;
     }
-    if (p->constvol == 2 && fabs(v->volume + dV - v->V0) > v->epsvol) {
-        r = TS_REJ_VOLUME;
-        goto restore;
+    if (r != TS_MOVE_ACCEPTED) {
+        m->x[i][0] = xo[0];
+        m->x[i][1] = xo[1];
+        m->x[i][2] = xo[2];
+        for (int j = 0; j < nn; j++) load_tri(v, star[j], &tb[j]);
+        /* the per-slot contributions are re-derived from the restored positions and triangles (same
+         * inputs, same bits), then the saved vertex caches are put back */
+        ts_geom_vertex(v, i);
+        load_vtx(v, i, &vb[0]);
+        for (int j = 0; j < nn; j++) {
+            ts_geom_vertex(v, ring[j]);
+            load_vtx(v, ring[j], &vb[j + 1]);
+        }
+        return r;
     }
-    /* active work with the trial-state normals (reference §5.4 step 7, D11) */
-    double dir[3] = {0, 0, 0}, work = 0;
-    bool active = ts_energy_force_direction(v, i, dir);
-    if (active) {
-        work = v->f[i] * (dir[0] * dx[0] + dir[1] * dx[1] + dir[2] * dx[2]);
-        dE -= work;
-    }
-    /* force balance along z: uniform body force -F_z/N per vertex (reference §8.6 with FIX D10) */
-    if (p->force_balance_z && v->fz_total > 0) dE += v->fz_total * dx[2] / m->nv;
-    dE += dS;
-    double eadh_new = 0;
-    if (p->adhesion_on) {
-        eadh_new = ts_energy_adhesion(v, i, xn);
-        dE += eadh_new - v->eadh[i];
-    }
-    if (info) {
-        info->dE = dE;
-        info->work = work;
-    }
-    if (!isfinite(dE)) {
-        r = TS_REJ_NONFINITE;
-        goto restore;
-    }
-    if (metropolis_reject(dE, rng, u_fixed)) {
-        r = TS_REJ_METROPOLIS;
-        goto restore;
-    }
-    /* accept */
-    ts_spatial_update(&v->grid, (const double (*)[3])m->x, i);
-    v->volume += dV;
-    v->total_area += dA;
-    if (p->adhesion_on) v->eadh[i] = eadh_new;
-    if (active) {
-        v->fz_total += v->f[i] * (dir[2] - v->fdir[i][2]);
-        memcpy(v->fdir[i], dir, sizeof dir);
-        v->count.work += work;
-    }
-    goto done;
+    vertex_accept(v, i, dV, dA, &ex);
+    return TS_MOVE_ACCEPTED;
+}
 
-restore:
-    xi[0] = xo[0];
-    xi[1] = xo[1];
-    xi[2] = xo[2];
-    for (int j = 0; j < nn; j++) load_tri(v, star[j], &tb[j]);
-    load_vtx(v, i, &vb[0]);
-    for (int j = 0; j < nn; j++) load_vtx(v, ring[j], &vb[j + 1]);
-done:
+static ts_move_result vertex_move(ts_vesicle *v, int32_t i, const double dx[3], ts_rng *rng,
+                                  double u_fixed, ts_move_info *info)
+{
+    v->count.vertex_attempts++;
+    if (info) {
+        info->dE = 0;
+        info->work = 0;
+        memcpy(info->dx, dx, sizeof info->dx);
+    }
+    double *xi = v->m.x[i];
+    const double xo[3] = {xi[0], xi[1], xi[2]};
+    const double xn[3] = {xo[0] + dx[0], xo[1] + dx[1], xo[2] + dx[2]};
+    ts_move_result r = vertex_checks(v, i, xn);
+    if (r == TS_MOVE_ACCEPTED) {
+        xi[0] = xn[0];
+        xi[1] = xn[1];
+        xi[2] = xn[2];
+        if (v->p.scheme == TS_SCHEME_COTAN && !v->reference_moves)
+            r = vertex_eval_cotan(v, i, dx, xn, rng, u_fixed, info);
+        else
+            r = vertex_eval_reference(v, i, dx, xo, xn, rng, u_fixed, info);
+        if (r != TS_MOVE_ACCEPTED) {
+            xi[0] = xo[0];
+            xi[1] = xo[1];
+            xi[2] = xo[2];
+        }
+    }
     v->count.vertex_result[r]++;
     return r;
 }
@@ -255,22 +403,25 @@ static inline void replace3(int32_t *T, int32_t from, int32_t to)
         if (T[c] == from) T[c] = to;
 }
 
+/* A ring and star row: the nn entries in use plus one, which covers every entry a flip writes (an
+ * insertion writes entry nn; entries past it, stale or not, are never touched). */
 typedef struct row_backup {
-    int32_t nn, ring[TS_MAX_VALENCE], star[TS_MAX_VALENCE];
+    int32_t nn, len, ring[TS_MAX_VALENCE], star[TS_MAX_VALENCE];
 } row_backup;
 
 static inline void save_row(const ts_mesh *m, int32_t v, row_backup *b)
 {
     b->nn = m->nn[v];
-    memcpy(b->ring, m->ring[v], sizeof b->ring);
-    memcpy(b->star, m->star[v], sizeof b->star);
+    b->len = b->nn < TS_MAX_VALENCE ? b->nn + 1 : TS_MAX_VALENCE;
+    memcpy(b->ring, m->ring[v], sizeof(int32_t) * (size_t)b->len);
+    memcpy(b->star, m->star[v], sizeof(int32_t) * (size_t)b->len);
 }
 
 static inline void load_row(ts_mesh *m, int32_t v, const row_backup *b)
 {
     m->nn[v] = b->nn;
-    memcpy(m->ring[v], b->ring, sizeof b->ring);
-    memcpy(m->star[v], b->star, sizeof b->star);
+    memcpy(m->ring[v], b->ring, sizeof(int32_t) * (size_t)b->len);
+    memcpy(m->star[v], b->star, sizeof(int32_t) * (size_t)b->len);
 }
 
 static ts_move_result flip(ts_vesicle *v, int32_t b, ts_rng *rng, double u_fixed, ts_move_info *info)
@@ -289,14 +440,13 @@ static ts_move_result flip(ts_vesicle *v, int32_t b, ts_rng *rng, double u_fixed
     const int j = ts_mesh_ring_index(m, it, k);
     const int jm = j > 0 ? j - 1 : n_it - 1, jp = j + 1 < n_it ? j + 1 : 0;
     const int32_t km = m->ring[it][jm], kp = m->ring[it][jp];
-    /* cheap hard checks first: valence floor and ceiling, topology, new bond length */
+    /* cheap hard checks first: valence floor and ceiling, new bond length, topology. The length test
+     * comes before the ring search: it rejects ~95% of attempts, and since every bond is at most dmax
+     * long, an attempt that fails the topology test passes the length test, so the cause counted is
+     * the same in either order. */
     if (n_it <= TS_MIN_VALENCE || m->nn[k] <= TS_MIN_VALENCE || m->nn[km] >= TS_MAX_VALENCE ||
         m->nn[kp] >= TS_MAX_VALENCE) {
         r = TS_REJ_VALENCE;
-        goto done;
-    }
-    if (ts_mesh_ring_index(m, km, kp) >= 0) {
-        r = TS_REJ_TOPOLOGY;
         goto done;
     }
     {
@@ -307,16 +457,20 @@ static ts_move_result flip(ts_vesicle *v, int32_t b, ts_rng *rng, double u_fixed
             goto done;
         }
     }
+    if (ts_mesh_ring_index(m, km, kp) >= 0) {
+        r = TS_REJ_TOPOLOGY;
+        goto done;
+    }
     const int32_t lm = m->star[it][jm]; /* (it, km, k) */
     const int32_t lp = m->star[it][j];  /* (it, k, kp) */
     const int32_t quad[4] = {it, k, km, kp};
     row_backup rb[4];
-    vtx_backup vb[4];
+    double ebend_old[4];
     tri_backup tbm, tbp;
     int32_t trm[3], trp[3];
     for (int q = 0; q < 4; q++) {
         save_row(m, quad[q], &rb[q]);
-        save_vtx(v, quad[q], &vb[q]);
+        ebend_old[q] = v->ebend[quad[q]];
     }
     save_tri(v, lm, &tbm);
     save_tri(v, lp, &tbp);
@@ -338,7 +492,7 @@ static ts_move_result flip(ts_vesicle *v, int32_t b, ts_rng *rng, double u_fixed
     for (int q = 0; q < 4; q++) {
         ts_geom_vertex(v, quad[q]);
         v->ebend[quad[q]] = ts_energy_bending(v, quad[q]);
-        dE += v->ebend[quad[q]] - vb[q].ebend;
+        dE += v->ebend[quad[q]] - ebend_old[q];
     }
     double ebind_new = ts_energy_binding(v, km, kp);
     dE += ebind_new - ebind_old;
@@ -375,14 +529,18 @@ static ts_move_result flip(ts_vesicle *v, int32_t b, ts_rng *rng, double u_fixed
     goto done;
 
 restore:
-    for (int q = 0; q < 4; q++) {
-        load_row(m, quad[q], &rb[q]);
-        load_vtx(v, quad[q], &vb[q]);
-    }
+    /* Restore topology and triangles, then re-derive the four vertices' caches from them: the same
+     * inputs through the same functions give back the saved bits (about 1 flip in 10 that reach the
+     * energy is rejected, so this is cheaper than backing up their per-slot rows every time). */
+    for (int q = 0; q < 4; q++) load_row(m, quad[q], &rb[q]);
     memcpy(m->tri[lm], trm, sizeof trm);
     memcpy(m->tri[lp], trp, sizeof trp);
     load_tri(v, lm, &tbm);
     load_tri(v, lp, &tbp);
+    for (int q = 0; q < 4; q++) {
+        ts_geom_vertex(v, quad[q]);
+        v->ebend[quad[q]] = ebend_old[q];
+    }
 done:
     v->count.flip_result[r]++;
     return r;

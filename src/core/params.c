@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
 #include "params.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -73,4 +74,41 @@ void ts_params_legacy_species(ts_params *p)
     p->nspecies = 2;
     p->species_count[0] = 0; /* the rest */
     p->species_count[1] = p->ncmc;
+}
+
+static bool known_force_model(int m)
+{
+    return m == TS_FORCE_NORMAL || m == TS_FORCE_NONACTIVE_FRACTION || m == TS_FORCE_PROPORTIONAL ||
+           m == TS_FORCE_DISABLING || m == TS_FORCE_VICSEK || m == TS_FORCE_VICSEK_INVERSE;
+}
+
+const char *ts_params_check_species(const ts_params *p_in, int *species)
+{
+    ts_params q;
+    const ts_params *p = p_in;
+    if (p->nspecies == 0) {
+        q = *p_in;
+        ts_params_legacy_species(&q);
+        p = &q;
+    }
+    if (species) *species = -1;
+    if (p->nspecies < 1 || p->nspecies > TS_MAX_SPECIES) return "number of species outside [1, TS_MAX_SPECIES]";
+    if (p->bond_model < TS_BOND_UNIVERSAL || p->bond_model > TS_BOND_TABLE) return "unknown bond model";
+    for (int s = 0; s < p->nspecies; s++) {
+        const ts_species *sp = &p->species[s];
+        if (species) *species = s;
+        if (!known_force_model(sp->force_model)) return "unknown force model";
+        if (sp->inhibitor < TS_INHIBITOR_BY_C0 || sp->inhibitor > TS_INHIBITOR_NO) return "unknown inhibitor rule";
+        if (!isfinite(sp->c0) || !isfinite(sp->w) || !isfinite(sp->f) || !isfinite(sp->kappa) ||
+            !isfinite(sp->kappa2) || !isfinite(sp->adhesion) || !isfinite(sp->vicsek_strength) ||
+            isnan(sp->vicsek_radius))
+            return "non-finite species parameter";
+        if (s > 0 && p->species_count[s] < 0) return "negative species count";
+        if (p->bond_model == TS_BOND_TABLE)
+            for (int t = 0; t < p->nspecies; t++)
+                if (!isfinite(p->bind_table[s][t]) || p->bind_table[s][t] != p->bind_table[t][s])
+                    return "binding table not finite and symmetric";
+    }
+    if (species) *species = -1;
+    return NULL;
 }

@@ -30,7 +30,7 @@ typedef enum {
     TS_ADH_CYLINDER = 4   /* cylindrical substrate (axis along y), step potential */
 } ts_adhesion_model;
 
-/* Force models (reference-model.md §8). Only TS_FORCE_NORMAL is implemented in the core issue. */
+/* Force models (reference-model.md §8; src/core/force.c, docs/physics-forces.md). Chosen per species. */
 typedef enum {
     TS_FORCE_NORMAL = 0,
     TS_FORCE_NONACTIVE_FRACTION = 1,
@@ -41,6 +41,22 @@ typedef enum {
 } ts_force_model;
 
 #define TS_MAX_SPECIES 8
+
+/* Which vertices inhibit a neighbour's force in force_model 2 and 3 (ts_species.inhibitor). */
+typedef enum {
+    TS_INHIBITOR_BY_C0 = 0, /* REF default: a vertex with c0 < -1e-15 (a concave CMC) inhibits */
+    TS_INHIBITOR_YES = 1,   /* every vertex of this species inhibits, whatever its c0 */
+    TS_INHIBITOR_NO = 2     /* no vertex of this species inhibits, whatever its c0 */
+} ts_inhibitor_rule;
+
+/* Binding between neighbouring vertices (p.bond_model; reference-model.md §4.2, docs/physics-forces.md).
+ * 0 and 1 are the reference's bond_model values with unchanged meaning. */
+typedef enum {
+    TS_BOND_UNIVERSAL = 0,         /* REF: both ends bonding: -(w_a + w_b)/2 */
+    TS_BOND_EXCLUSIVE_TYPE = 1,    /* REF: a bonding and type_a == type_b (all bits): -(w_a + w_b)/2 */
+    TS_BOND_EXCLUSIVE_SPECIES = 2, /* both ends bonding and species_a == species_b: -(w_a + w_b)/2 */
+    TS_BOND_TABLE = 3              /* -(bind_table[s_a][s_b] + bind_table[s_b][s_a])/2, type bits ignored */
+} ts_bond_model;
 
 /* One kind of vertex. Species 0 is always the bare membrane. */
 typedef struct ts_species {
@@ -55,6 +71,7 @@ typedef struct ts_species {
     int force_model;       /* ts_force_model */
     double vicsek_strength;
     double vicsek_radius;  /* hops */
+    int inhibitor;         /* ts_inhibitor_rule: does this species inhibit its neighbours' force (models 2, 3) */
 } ts_species;
 
 typedef struct ts_params {
@@ -75,12 +92,14 @@ typedef struct ts_params {
     double c0, w, f;
     int force_model;
     double vicsek_strength, vicsek_radius;
-    int bond_model;           /* 0: mean w of bonding pairs; 1: requires identical type */
+    int bond_model;           /* ts_bond_model; 0: mean w of bonding pairs; 1: requires identical type */
 
     /* species table: filled from the legacy keys when nspecies == 0 at vesicle creation */
     int nspecies;
     ts_species species[TS_MAX_SPECIES];
     int species_count[TS_MAX_SPECIES]; /* vertices of each species at creation (species 0: the rest) */
+    /* binding strengths between species for bond_model TS_BOND_TABLE (> 0 attracts; bond energy -w_ab) */
+    double bind_table[TS_MAX_SPECIES][TS_MAX_SPECIES];
 
     /* pressure and constraints */
     bool pressure_on;         /* pswitch */
@@ -117,5 +136,12 @@ void ts_params_defaults(ts_params *p);
 
 /* Derive p->species[] from the legacy single-species keys: species 0 bare, species 1 CMC. */
 void ts_params_legacy_species(ts_params *p);
+
+/* Check the species, force and binding parameters the core relies on (nspecies in [1, TS_MAX_SPECIES],
+ * known force models, inhibitor rules and bond model, finite values, symmetric binding table). Returns
+ * NULL if they are usable, else a static description of the first problem; *species (if not NULL) is
+ * set to the offending species index, or -1 for a global parameter. A p with nspecies == 0 is checked
+ * after ts_params_legacy_species on a copy. */
+const char *ts_params_check_species(const ts_params *p, int *species);
 
 #endif

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "energy.h"
+#include "force.h"
 #include "rng.h"
 
 int ts_vesicle_alloc(ts_vesicle *v, const ts_params *p, int32_t nv)
@@ -31,6 +32,9 @@ int ts_vesicle_alloc(ts_vesicle *v, const ts_params *p, int32_t nv)
     v->ebend = calloc(n, sizeof(double));
     v->fdir = calloc(n, sizeof *v->fdir);
     v->eadh = calloc(n, sizeof(double));
+    /* one 64-byte line per star slot, on line boundaries (aligned_alloc needs a multiple of 64) */
+    v->cstar = aligned_alloc(64, n * sizeof *v->cstar);
+    if (v->cstar) memset(v->cstar, 0, n * sizeof *v->cstar);
     v->tnormal = calloc(nt, sizeof *v->tnormal);
     v->tarea = calloc(nt, sizeof(double));
     v->tvol = calloc(nt, sizeof(double));
@@ -38,9 +42,11 @@ int ts_vesicle_alloc(ts_vesicle *v, const ts_params *p, int32_t nv)
     v->tangle = calloc(nt, sizeof *v->tangle);
     v->estretch = calloc(nt, sizeof(double));
     v->ebind = calloc(nb, sizeof(double));
+    v->fws = ts_force_ws_create(nv);
     if (!v->species || !v->type || !v->c0 || !v->w || !v->f || !v->kappa || !v->kappa2 || !v->adw ||
-        !v->area || !v->curv || !v->gauss || !v->normal || !v->ebend || !v->fdir || !v->eadh ||
-        !v->tnormal || !v->tarea || !v->tvol || !v->tcot || !v->tangle || !v->estretch || !v->ebind) {
+        !v->area || !v->curv || !v->gauss || !v->normal || !v->ebend || !v->fdir || !v->eadh || !v->cstar ||
+        !v->tnormal || !v->tarea || !v->tvol || !v->tcot || !v->tangle || !v->estretch || !v->ebind ||
+        !v->fws) {
         ts_vesicle_free(v);
         return -1;
     }
@@ -68,6 +74,7 @@ void ts_vesicle_free(ts_vesicle *v)
     free(v->ebend);
     free(v->fdir);
     free(v->eadh);
+    free(v->cstar);
     free(v->tnormal);
     free(v->tarea);
     free(v->tvol);
@@ -75,6 +82,7 @@ void ts_vesicle_free(ts_vesicle *v)
     free(v->tangle);
     free(v->estretch);
     free(v->ebind);
+    ts_force_ws_destroy(v->fws);
     ts_spatial_free(&v->grid);
     memset(v, 0, sizeof *v);
 }

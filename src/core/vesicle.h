@@ -14,6 +14,12 @@
 
 typedef struct ts_rng ts_rng;
 
+/* Lanes of a star-slot row (v->cstar): the slot triangle's contribution to the vertex's curvature
+ * vector (3) and dual area (1), its inward unit normal (3) and the vertex's corner angle (1; 0 unless
+ * the curvature model uses angles). 8 doubles = one 64-byte cache line. */
+enum { TS_SLOT_H = 0, TS_SLOT_AREA = 3, TS_SLOT_NORMAL = 4, TS_SLOT_ANGLE = 7, TS_SLOT_LANES = 8 };
+typedef struct ts_force_ws ts_force_ws; /* scratch of the force models (force.h) */
+
 /* Why a move was rejected (or accepted). */
 typedef enum {
     TS_MOVE_ACCEPTED = 0,
@@ -54,6 +60,10 @@ typedef struct ts_vesicle {
     double *ebend;         /* bending energy (kappa/2)(C1+C2-c0)^2 A (+ Gaussian term) */
     double (*fdir)[3];     /* active force direction times inhibition, accepted state */
     double *eadh;          /* adhesion energy */
+    /* per star slot j of vertex i, one cache line: what triangle star[i][j] adds to i's star sums
+     * (lanes TS_SLOT_*: curvature vector, dual area, inward normal, corner angle). Written by
+     * ts_geom_vertex and the vertex move (cotangent scheme); read by the vertex move. */
+    double (*cstar)[TS_MAX_VALENCE][TS_SLOT_LANES];
 
     /* per-triangle caches */
     double (*tnormal)[3];  /* inward unit normal */
@@ -74,6 +84,9 @@ typedef struct ts_vesicle {
 
     ts_counters count;
     ts_spatial grid;
+    bool reference_moves;  /* tests: run the reference vertex move (back up, recompute in place, restore)
+                            * instead of the fast path; both give the same bits (moves.c) */
+    ts_force_ws *fws;      /* Vicsek search scratch, owned; written through const ts_vesicle * (force.c) */
 } ts_vesicle;
 
 /* Create a vesicle from parameters: bipyramid mesh, CMC placement with the run's RNG (species counts
