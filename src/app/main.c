@@ -2,6 +2,8 @@
  * main: wires the tape, the core and the writers together; owns the console and the exit codes. */
 #define _POSIX_C_SOURCE 200809L
 #include <dirent.h>
+#include <fcntl.h>
+#include <signal.h>
 #include <errno.h>
 #include <gsl/gsl_errno.h>
 #include <stdio.h>
@@ -13,7 +15,11 @@
 
 #include "cli.h"
 #include "energy.h"
+#include "population.h"
 #include "pvd.h"
+#include "restart.h"
+#include "restore_vtu.h"
+#include "resume.h"
 #include "rng.h"
 #include "stats.h"
 #include "sweep.h"
@@ -71,7 +77,8 @@ static int make_dir(const char *path)
 static int is_output_name(const char *name, const ts_cli *c)
 {
     size_t n = strlen(name);
-    if (strcmp(name, c->pvd) == 0 || strcmp(name, "statistics.csv") == 0 || strcmp(name, c->dump) == 0) return 1;
+    if (strcmp(name, c->pvd) == 0 || strcmp(name, "statistics.csv") == 0) return 1;
+    if (strncmp(name, c->dump, strlen(c->dump)) == 0) return 1; /* dump.bin, dump.bin.prev */
     return strncmp(name, "timestep_", 9) == 0 && n > 4 && strcmp(name + n - 4, ".vtu") == 0;
 }
 
@@ -136,135 +143,318 @@ static uint64_t clock_seed(void)
     return s ? s : 1;
 }
 
-typedef struct run_files {
-    char **names;
-    long *steps;
-    int n, cap;
-} run_files;
+/* Set by the signal handler, read after every sweep: the one mutable global, as a signal handler
+ * can reach nothing else. */
+static volatile sig_atomic_t stop_signal;
 
-static int files_add(run_files *f, const char *name, long step)
+static void on_signal(int sig) { stop_signal = sig; }
+
+static void install_signals(void)
 {
-    if (f->n == f->cap) {
-        int cap = f->cap ? 2 * f->cap : 64;
-        char **nn = realloc(f->names, sizeof(char *) * (size_t)cap);
-        if (!nn) return -1;
-        f->names = nn;
-        long *ns = realloc(f->steps, sizeof(long) * (size_t)cap);
-        if (!ns) return -1;
-        f->steps = ns;
-        f->cap = cap;
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGTERM, &sa, NULL);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGUSR1, &sa, NULL);
+}
+
+/* One run per folder: an fcntl write lock on DIR/.lock, held until the process ends. */
+static int lock_dir(const char *dir, int *fd_out)
+{
+    char *path = join(dir, ".lock");
+    if (!path) return TS_EXIT_INTERNAL;
+    int fd = open(path, O_RDWR | O_CREAT, 0644);
+    if (fd < 0) {
+        fprintf(stderr, "trisurf: error: cannot create %s: %s\n", path, strerror(errno));
+        free(path);
+        return TS_EXIT_IO;
     }
-    f->names[f->n] = strdup(name);
-    if (!f->names[f->n]) return -1;
-    f->steps[f->n++] = step;
+    struct flock fl;
+    memset(&fl, 0, sizeof fl);
+    fl.l_type = F_WRLCK;
+    fl.l_whence = SEEK_SET;
+    if (fcntl(fd, F_SETLK, &fl) != 0) {
+        fprintf(stderr, "trisurf: error: another trisurf is running in %s (it holds %s)\n", dir, path);
+        close(fd);
+        free(path);
+        return TS_EXIT_LOCKED;
+    }
+    char pid[32];
+    int n = snprintf(pid, sizeof pid, "%ld\n", (long)getpid());
+    if (ftruncate(fd, 0) != 0 || write(fd, pid, (size_t)n) != n) { /* the lock matters, the text is a courtesy */
+    }
+    free(path);
+    *fd_out = fd;
     return 0;
 }
 
-static void files_free(run_files *f)
+static int checkpoint_write(const char *path, const ts_vesicle *v, const ts_rng *rng, ts_restart_meta *meta,
+                            long next_iteration, long next_sweep, const ts_counters *start)
 {
-    for (int i = 0; i < f->n; i++) free(f->names[i]);
-    free(f->names);
-    free(f->steps);
+    meta->next_iteration = next_iteration;
+    meta->next_sweep = next_sweep;
+    meta->iteration_start = *start;
+    return ts_restart_write(path, v, rng, meta, stderr) == 0 ? 0 : TS_EXIT_IO;
+}
+
+static int file_exists(const char *path)
+{
+    struct stat st;
+    return stat(path, &st) == 0;
+}
+
+/* Carry the allowed changes of a continued run's tape into the vesicle: run control, strengths and
+ * models; per-vertex properties of a species whose parameters changed (FIX D17: the reference ignored
+ * such edits). Returns 1 if anything physical changed (then the caches are refreshed). */
+static int apply_tape(ts_vesicle *v, const ts_params *np)
+{
+    ts_params q = *np;
+    if (q.nspecies == 0) ts_params_legacy_species(&q);
+    q.seed = v->p.seed;
+    int changed = 0;
+    ts_params old = v->p;
+    /* compare everything but the run-control fields */
+    ts_params a = old, b = q;
+    a.mcsweeps = b.mcsweeps = 0;
+    a.iterations = b.iterations = 0;
+    a.quiet = b.quiet = false;
+    changed = memcmp(&a, &b, sizeof a) != 0;
+    v->p = q;
+    if (!changed) return 0;
+    for (int s = 0; s < q.nspecies; s++) {
+        if (memcmp(&old.species[s], &q.species[s], sizeof q.species[s]) == 0) continue;
+        for (int32_t i = 0; i < v->m.nv; i++)
+            if (v->species[i] == s) ts_vesicle_set_species(v, i, s);
+    }
+    return 1;
 }
 
 static int run(const ts_cli *cli, ts_tape *tape)
 {
     ts_params *p = &tape->p;
     const bool quiet = p->quiet;
-    if (p->seed == 0) p->seed = clock_seed();
     if (make_dir(cli->dir) != 0) {
         fprintf(stderr, "trisurf: error: cannot create output folder %s: %s\n", cli->dir, strerror(errno));
         return TS_EXIT_IO;
     }
-    if (has_outputs(cli)) {
-        if (!cli->force_from_tape) {
-            fprintf(stderr,
-                    "trisurf: error: %s already holds the output of a run (%s, statistics.csv or timestep_*.vtu);\n"
-                    "  use --force-from-tape to start afresh (the old outputs are moved to %s/previous-N/)\n",
-                    cli->dir, cli->pvd, cli->dir);
-            return TS_EXIT_STATE;
-        }
-        int rc = move_outputs_aside(cli, stderr);
-        if (rc) return rc;
+    int lock_fd = -1;
+    int status = lock_dir(cli->dir, &lock_fd);
+    if (status) return status;
+
+    char *pvd_path = join(cli->dir, cli->pvd);
+    char *stats_path = join(cli->dir, "statistics.csv");
+    char *dump_path = join(cli->dir, cli->dump);
+    ts_rng *rng = ts_rng_create(1);
+    ts_vesicle v;
+    memset(&v, 0, sizeof v);
+    ts_restart_meta meta;
+    memset(&meta, 0, sizeof meta);
+    ts_stats stats = {0};
+    bool continuing = false, have_vesicle = false;
+    if (!pvd_path || !stats_path || !dump_path || !rng) {
+        status = TS_EXIT_INTERNAL;
+        goto out;
     }
 
-    ts_rng *rng = ts_rng_create(p->seed);
-    if (!rng) return TS_EXIT_INTERNAL;
-    ts_vesicle v;
-    int rc = ts_vesicle_create(&v, p, rng);
-    if (rc != 0) {
-        fprintf(stderr, "trisurf: error: cannot create the vesicle (%s)\n", rc == -1 ? "out of memory" : "bad parameters");
+    if (!cli->force_from_tape && !cli->restore_vtk && file_exists(dump_path)) {
+        /* continue the run of this folder */
+        int rc = ts_restart_read(dump_path, &v, rng, &meta, stderr);
+        if (rc != 0) {
+            fprintf(stderr, "trisurf: error: cannot continue the run in %s; use --force-from-tape to start afresh "
+                            "(the old outputs are moved to %s/previous-N/)\n", cli->dir, cli->dir);
+            status = rc == TS_RESTART_EIO ? TS_EXIT_IO : rc == TS_RESTART_ENOMEM ? TS_EXIT_INTERNAL : TS_EXIT_STATE;
+            goto out;
+        }
+        have_vesicle = true;
+        ts_params np = *p;
+        if (np.nspecies == 0) ts_params_legacy_species(&np);
+        if (ts_resume_check(&v.p, &np, tape->path, stderr) != 0) {
+            fprintf(stderr, "trisurf: error: the tape does not fit the run in %s (see docs/restart.md); "
+                            "use --force-from-tape to start afresh\n", cli->dir);
+            status = TS_EXIT_STATE;
+            goto out;
+        }
+        if (apply_tape(&v, p) && ts_vesicle_refresh(&v) != 0) {
+            status = TS_EXIT_INTERNAL;
+            goto out;
+        }
+        p->seed = meta.seed;
+        long total = v.p.inititer + v.p.iterations;
+        if (meta.next_iteration >= total) {
+            if (!quiet) printf("trisurf: the run in %s has already completed its %ld iterations\n", cli->dir, total);
+            status = TS_EXIT_OK;
+            goto out;
+        }
+        if (ts_resume_trim_statistics(stats_path, meta.next_iteration, stderr) != 0) {
+            status = TS_EXIT_IO;
+            goto out;
+        }
+        continuing = true;
+    } else {
+        if (has_outputs(cli)) {
+            if (!cli->force_from_tape) {
+                fprintf(stderr,
+                        "trisurf: error: %s holds outputs of a run (%s, statistics.csv or timestep_*.vtu) but no "
+                        "restart file %s;\n  use --force-from-tape to start afresh (the old outputs are moved to "
+                        "%s/previous-N/)\n",
+                        cli->dir, cli->pvd, cli->dump, cli->dir);
+                status = TS_EXIT_STATE;
+                goto out;
+            }
+            status = move_outputs_aside(cli, stderr);
+            if (status) goto out;
+        }
+        if (p->seed == 0) p->seed = clock_seed();
         ts_rng_destroy(rng);
-        return rc == -1 ? TS_EXIT_INTERNAL : TS_EXIT_INPUT;
+        rng = ts_rng_create(p->seed);
+        if (!rng) {
+            status = TS_EXIT_INTERNAL;
+            goto out;
+        }
+        int rc;
+        if (cli->restore_vtk) {
+            long vit = -1;
+            rc = ts_restore_vtu(cli->restore_vtk, p, &v, &vit, stderr);
+            if (rc != 0) {
+                status = rc == 1 ? TS_EXIT_IO : TS_EXIT_STATE;
+                goto out;
+            }
+        } else {
+            rc = ts_vesicle_create(&v, p, rng);
+            if (rc != 0) {
+                fprintf(stderr, "trisurf: error: cannot create the vesicle (%s)\n",
+                        rc == -1 ? "out of memory" : "bad parameters");
+                status = rc == -1 ? TS_EXIT_INTERNAL : TS_EXIT_INPUT;
+                goto out;
+            }
+        }
+        have_vesicle = true;
+        if (ts_center(&v) != 0) {
+            status = TS_EXIT_INTERNAL;
+            goto out;
+        }
+        if (!cli->restore_vtk || v.V0 <= 0) ts_vesicle_set_targets(&v);
+        meta.seed = p->seed;
+        meta.inititer = p->inititer;
+        meta.next_iteration = 0;
+        meta.next_sweep = 0;
+        meta.iteration_start = v.count;
     }
-    if (ts_center(&v) != 0) {
-        ts_vesicle_free(&v);
-        ts_rng_destroy(rng);
-        return TS_EXIT_INTERNAL;
-    }
-    ts_vesicle_set_targets(&v);
 
     if (!quiet) {
         stamp(stdout);
         printf("trisurf %s (%s)\n", TS_VERSION, TS_GIT_REVISION);
         stamp(stdout);
-        printf("tape %s: N = %d vertices, %d bonds, %d triangles; %ld + %ld iterations of %ld sweeps\n",
-               tape->path, v.m.nv, v.m.nb, v.m.nt, p->inititer, p->iterations, p->mcsweeps);
+        if (continuing)
+            printf("continuing the run in %s at iteration %ld, sweep %ld\n", cli->dir, meta.next_iteration,
+                   meta.next_sweep);
+        else if (cli->restore_vtk)
+            printf("state restored from %s\n", cli->restore_vtk);
+        else
+            printf("new vesicle from the tape\n");
         stamp(stdout);
-        printf("simulation seed %llu\n", (unsigned long long)p->seed);
+        printf("tape %s: N = %d vertices, %d bonds, %d triangles; %ld + %ld iterations of %ld sweeps\n",
+               tape->path, v.m.nv, v.m.nb, v.m.nt, v.p.inititer, v.p.iterations, v.p.mcsweeps);
+        stamp(stdout);
+        printf("simulation seed %llu\n", (unsigned long long)meta.seed);
         stamp(stdout);
         printf("V0 = %.6f, A0 = %.6f\n", v.V0, v.A0);
         fflush(stdout);
     }
+    free(meta.tape_text);
+    meta.tape_text = strdup(tape->text ? tape->text : "");
+    if (!meta.tape_text) {
+        status = TS_EXIT_INTERNAL;
+        goto out;
+    }
 
-    char *pvd_path = join(cli->dir, cli->pvd);
-    char *stats_path = join(cli->dir, "statistics.csv");
-    ts_stats stats = {0};
-    run_files files = {0};
-    int status = TS_EXIT_OK;
-    if (!pvd_path || !stats_path) status = TS_EXIT_INTERNAL;
-    else if (p->iterations > 0 && ts_stats_open(&stats, stats_path, false, stderr) != 0) status = TS_EXIT_IO;
+    if (v.p.iterations > 0 && ts_stats_open(&stats, stats_path, continuing, stderr) != 0) {
+        status = TS_EXIT_IO;
+        goto out;
+    }
+    /* a fresh run writes its restart file at once, so an early kill leaves a state to continue from */
+    if (!continuing && (status = checkpoint_write(dump_path, &v, rng, &meta, 0, 0, &v.count)) != 0) goto out;
+    install_signals();
 
     const bool progress = !quiet && isatty(STDERR_FILENO);
-    const long total = p->inititer + p->iterations;
+    const long total = v.p.inititer + v.p.iterations;
     const double t_start = now_seconds();
-    for (long it = 0; it < total && status == TS_EXIT_OK; it++) {
-        ts_counters start = v.count;
+    long first_sweep = meta.next_sweep;
+    for (long it = meta.next_iteration; it < total && status == TS_EXIT_OK; it++) {
+        if (first_sweep == 0) {
+            /* mid-run conversions scheduled for this iteration (tape `convert` sections) */
+            for (int q = 0; q < v.p.nconversions; q++) {
+                const ts_conversion *cv = &v.p.conversion[q];
+                if (cv->at_iteration != it) continue;
+                int32_t k = ts_population_convert(&v, cv->from, cv->to, cv->fraction, rng);
+                if (k < 0) {
+                    status = TS_EXIT_INTERNAL;
+                    goto out;
+                }
+                if (!quiet) {
+                    stamp(stdout);
+                    printf("iteration %ld: converted %d vertices of species '%s' into '%s' (fraction %g)\n", it, k,
+                           v.p.species[cv->from].name, v.p.species[cv->to].name, cv->fraction);
+                }
+            }
+        }
+        ts_counters start = first_sweep > 0 ? meta.iteration_start : v.count;
         double t0 = now_seconds(), last = t0;
-        for (long s = 0; s < p->mcsweeps; s++) {
+        for (long s = first_sweep; s < v.p.mcsweeps; s++) {
             ts_sweep(&v, rng);
+            meta.sweeps_done++;
+            if (stop_signal) {
+                if (progress) fputs("\r\033[K", stderr);
+                status = checkpoint_write(dump_path, &v, rng, &meta, it, s + 1, &start);
+                if (status == 0) {
+                    fprintf(stderr, "trisurf: stopped by signal %d at iteration %ld, sweep %ld; restart file %s written\n",
+                            (int)stop_signal, it, s + 1, dump_path);
+                    status = TS_EXIT_INTERRUPTED;
+                }
+                goto out;
+            }
             if (progress) {
                 double t = now_seconds();
                 if (t - last > 0.5) {
                     last = t;
-                    double done = (double)it * p->mcsweeps + s + 1, all = (double)total * p->mcsweeps;
+                    double done = (double)(it - meta.next_iteration) * v.p.mcsweeps + (double)(s + 1 - meta.next_sweep);
+                    double all = (double)(total - meta.next_iteration) * v.p.mcsweeps - (double)meta.next_sweep;
                     double rate = done / (t - t_start);
                     fprintf(stderr, "\r  iteration %ld/%ld  sweep %ld/%ld  %.0f sweeps/s  ETA %.0f s   ", it + 1,
-                            total, s + 1, p->mcsweeps, rate, (all - done) / rate);
+                            total, s + 1, v.p.mcsweeps, rate, (all - done) / rate);
                 }
             }
         }
+        first_sweep = 0;
         if (progress) fputs("\r\033[K", stderr);
         if (ts_center(&v) != 0) {
             status = TS_EXIT_INTERNAL;
             break;
         }
-        if (p->constvol == 0) v.V0 = v.volume;
-        if (p->constarea == 0) v.A0 = v.total_area;
+        if (v.p.constvol == 0) v.V0 = v.volume;
+        if (v.p.constarea == 0) v.A0 = v.total_area;
         double wall = now_seconds() - t0;
-        if (it >= p->inititer) {
-            long k = it - p->inititer;
+        if (it >= v.p.inititer) {
+            long k = it - v.p.inititer;
             char name[64];
             snprintf(name, sizeof name, "timestep_%06ld.vtu", k);
             char *path = join(cli->dir, name);
-            if (!path || ts_vtu_write(path, &v, tape->text, p->seed, it, stderr) != 0) status = TS_EXIT_IO;
+            if (!path || ts_vtu_write(path, &v, tape->text, meta.seed, it, stderr) != 0) status = TS_EXIT_IO;
             free(path);
             if (status) break;
-            if (files_add(&files, name, k) != 0) {
+            /* frames of iterations that are being run again are replaced, so the PVD lists this history */
+            while (meta.nframes > 0 && meta.frame_step[meta.nframes - 1] >= k) {
+                meta.nframes--;
+                free(meta.frame_name[meta.nframes]);
+            }
+            if (ts_restart_meta_add_frame(&meta, name, k) != 0) {
                 status = TS_EXIT_INTERNAL;
                 break;
             }
-            if (ts_pvd_write(pvd_path, (const char *const *)files.names, files.steps, files.n, stderr) != 0) {
+            if (ts_pvd_write(pvd_path, (const char *const *)meta.frame_name, meta.frame_step, (int)meta.nframes,
+                             stderr) != 0) {
                 status = TS_EXIT_IO;
                 break;
             }
@@ -274,6 +464,7 @@ static int run(const ts_cli *cli, ts_tape *tape)
                 break;
             }
         }
+        if ((status = checkpoint_write(dump_path, &v, rng, &meta, it + 1, 0, &v.count)) != 0) break;
         if (!quiet) {
             uint64_t va = v.count.vertex_attempts - start.vertex_attempts;
             uint64_t vacc = v.count.vertex_result[TS_MOVE_ACCEPTED] - start.vertex_result[TS_MOVE_ACCEPTED];
@@ -284,17 +475,20 @@ static int run(const ts_cli *cli, ts_tape *tape)
             stamp(stdout);
             printf("Done %ld of %ld iterations (%ld sweeps each): V = %.4f A = %.4f E = %.6g, acceptance %.3f "
                    "(vertex) %.4f (flip), %.0f sweeps/s\n",
-                   it + 1, total, p->mcsweeps, v.volume, v.total_area, e.total, va ? (double)vacc / va : 0.0,
-                   fa ? (double)facc / fa : 0.0, p->mcsweeps / (wall > 0 ? wall : 1e-9));
+                   it + 1, total, v.p.mcsweeps, v.volume, v.total_area, e.total, va ? (double)vacc / va : 0.0,
+                   fa ? (double)facc / fa : 0.0, v.p.mcsweeps / (wall > 0 ? wall : 1e-9));
             fflush(stdout);
         }
     }
+out:
     if (ts_stats_close(&stats, stderr) != 0 && status == TS_EXIT_OK) status = TS_EXIT_IO;
-    files_free(&files);
+    ts_restart_meta_clear(&meta);
     free(pvd_path);
     free(stats_path);
-    ts_vesicle_free(&v);
+    free(dump_path);
+    if (have_vesicle) ts_vesicle_free(&v);
     ts_rng_destroy(rng);
+    if (lock_fd >= 0) close(lock_fd);
     return status;
 }
 
@@ -311,10 +505,6 @@ int main(int argc, char **argv)
     if (cli.version) {
         printf("trisurf %s (%s)\n", TS_VERSION, TS_GIT_REVISION);
         return TS_EXIT_OK;
-    }
-    if (cli.restore_vtk) {
-        fputs("trisurf: error: --restore-from-vtk is not available in this version\n", stderr);
-        return TS_EXIT_INPUT;
     }
     ts_tape tape;
     rc = ts_tape_load(cli.tape, cli.overrides, &tape, stderr);

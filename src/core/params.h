@@ -41,6 +41,15 @@ typedef enum {
 } ts_force_model;
 
 #define TS_MAX_SPECIES 8
+#define TS_MAX_CONVERSIONS 4
+
+/* Mid-run conversion (paper Fig. 8 protocol): at the start of outer iteration at_iteration, a random
+ * fraction of the vertices of species from (chosen with the run's generator) become species to. */
+typedef struct ts_conversion {
+    int from, to;
+    double fraction;   /* in [0, 1]; the number converted is round(fraction * count(from)) */
+    long at_iteration; /* outer iteration index (0 = the first, counting inititer iterations) */
+} ts_conversion;
 
 /* Which vertices inhibit a neighbour's force in force_model 2 and 3 (ts_species.inhibitor). */
 typedef enum {
@@ -100,6 +109,10 @@ typedef struct ts_params {
     int species_count[TS_MAX_SPECIES]; /* vertices of each species at creation (species 0: the rest) */
     /* binding strengths between species for bond_model TS_BOND_TABLE (> 0 attracts; bond energy -w_ab) */
     double bind_table[TS_MAX_SPECIES][TS_MAX_SPECIES];
+
+    /* mid-run conversions, applied by the run loop */
+    int nconversions;
+    ts_conversion conversion[TS_MAX_CONVERSIONS];
 
     /* pressure and constraints */
     bool pressure_on;         /* pswitch */

@@ -10,7 +10,7 @@ tape=$src/tapes/default.tape
 opts="nshell=4,mcsweeps=5,iterations=3,inititer=1,number_of_vertices_with_c0=12,random_seed=11"
 
 "$exe" --tape "$tape" -d "$tmp/a" -c "$opts" >"$tmp/a.out" 2>"$tmp/a.err" || fail "run a exit $?: $(cat "$tmp/a.err")"
-for f in timestep_000000.vtu timestep_000001.vtu timestep_000002.vtu output.pvd statistics.csv; do
+for f in timestep_000000.vtu timestep_000001.vtu timestep_000002.vtu output.pvd statistics.csv dump.bin; do
     [ -s "$tmp/a/$f" ] || fail "missing $f"
 done
 [ ! -e "$tmp/a/timestep_000003.vtu" ] || fail "inititer iteration was recorded"
@@ -31,9 +31,14 @@ cmp -s "$tmp/sa" "$tmp/sb" || fail "statistics differ between two runs with the 
 "$exe" --tape "$tape" -d "$tmp/c" -c "$opts,random_seed=12" >/dev/null 2>&1 || fail "run c"
 cmp -s "$tmp/a/timestep_000002.vtu" "$tmp/c/timestep_000002.vtu" && fail "different seeds gave the same snapshot"
 
-# an earlier run's folder is refused (exit 3), then moved aside with --force-from-tape
+# a completed run exits 0 at once; outputs without a restart file are refused (exit 3), then
+# moved aside with --force-from-tape
+"$exe" --tape "$tape" -d "$tmp/a" -c "$opts" >"$tmp/out" 2>&1; rc=$?
+[ $rc -eq 0 ] || fail "completed run: exit $rc, expected 0"
+grep -q 'already completed' "$tmp/out" || fail "completed run: no message"
+mv "$tmp/a/dump.bin" "$tmp/dump.bin.saved"
 "$exe" --tape "$tape" -d "$tmp/a" -c "$opts" >/dev/null 2>"$tmp/err"; rc=$?
-[ $rc -eq 3 ] || fail "existing output: exit $rc, expected 3"
+[ $rc -eq 3 ] || fail "existing output without restart file: exit $rc, expected 3"
 grep -q 'force-from-tape' "$tmp/err" || fail "refusal does not mention --force-from-tape"
 "$exe" --tape "$tape" -d "$tmp/a" -c "$opts" --force-from-tape >/dev/null 2>&1 || fail "force-from-tape run"
 [ -s "$tmp/a/previous-1/timestep_000000.vtu" ] || fail "old outputs not moved to previous-1"
