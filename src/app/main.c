@@ -205,26 +205,37 @@ static int file_exists(const char *path)
     return stat(path, &st) == 0;
 }
 
-/* Carry the allowed changes of a continued run's tape into the vesicle: run control, strengths and
- * models; per-vertex properties of a species whose parameters changed (FIX D17: the reference ignored
- * such edits). Returns 1 if anything physical changed (then the caches are refreshed). */
-static int apply_tape(ts_vesicle *v, const ts_params *np)
+/* Carry the changes between the run's tape (old) and the current tape (np) into the vesicle: run
+ * control always; if a physical parameter changed, the new values, with the per-vertex values of every
+ * species whose parameters changed set again (FIX D17: the reference ignored such edits). What the
+ * stored state fixes (mesh size, species counts, seed) is kept. Returns 1 if the caches must be
+ * refreshed. */
+static int apply_tape(ts_vesicle *v, const ts_params *old_tape, const ts_params *np)
 {
-    ts_params q = *np;
+    ts_params o = *old_tape, q = *np;
+    if (o.nspecies == 0) ts_params_legacy_species(&o);
     if (q.nspecies == 0) ts_params_legacy_species(&q);
-    q.seed = v->p.seed;
-    int changed = 0;
-    ts_params old = v->p;
-    /* compare everything but the run-control fields */
-    ts_params a = old, b = q;
+    v->p.mcsweeps = q.mcsweeps;
+    v->p.iterations = q.iterations;
+    v->p.quiet = q.quiet;
+    ts_params a = o, b = q;
     a.mcsweeps = b.mcsweeps = 0;
     a.iterations = b.iterations = 0;
     a.quiet = b.quiet = false;
-    changed = memcmp(&a, &b, sizeof a) != 0;
+    a.seed = b.seed = 0;
+    if (memcmp(&a, &b, sizeof a) == 0) return 0;
+    ts_params cur = v->p;
+    q.nshell = cur.nshell;
+    q.seed = cur.seed;
+    q.nspecies = cur.nspecies;
+    memcpy(q.species_count, cur.species_count, sizeof q.species_count);
+    for (int s = 0; s < TS_MAX_SPECIES; s++) {
+        bool changed = s < o.nspecies && s < q.nspecies && memcmp(&o.species[s], &q.species[s], sizeof q.species[s]) != 0;
+        if (!changed) q.species[s] = cur.species[s];
+    }
     v->p = q;
-    if (!changed) return 0;
     for (int s = 0; s < q.nspecies; s++) {
-        if (memcmp(&old.species[s], &q.species[s], sizeof q.species[s]) == 0) continue;
+        if (memcmp(&cur.species[s], &q.species[s], sizeof q.species[s]) == 0) continue;
         for (int32_t i = 0; i < v->m.nv; i++)
             if (v->species[i] == s) ts_vesicle_set_species(v, i, s);
     }
@@ -268,15 +279,27 @@ static int run(const ts_cli *cli, ts_tape *tape)
             goto out;
         }
         have_vesicle = true;
-        ts_params np = *p;
+        /* compare the tape the run was started with (stored in the restart file) with this one */
+        ts_tape old_tape;
+        if (ts_tape_load_text("restart file tape", meta.tape_text ? meta.tape_text : "", NULL, &old_tape, stderr) != 0) {
+            fprintf(stderr, "trisurf: error: the tape stored in %s cannot be read\n", dump_path);
+            status = TS_EXIT_STATE;
+            goto out;
+        }
+        ts_params op = old_tape.p, np = *p;
+        op.seed = meta.seed;
+        if (op.nspecies == 0) ts_params_legacy_species(&op);
         if (np.nspecies == 0) ts_params_legacy_species(&np);
-        if (ts_resume_check(&v.p, &np, tape->path, stderr) != 0) {
+        int bad = ts_resume_check(&op, &np, tape->path, stderr);
+        int changed = bad ? 0 : apply_tape(&v, &old_tape.p, p);
+        ts_tape_clear(&old_tape);
+        if (bad) {
             fprintf(stderr, "trisurf: error: the tape does not fit the run in %s (see docs/restart.md); "
                             "use --force-from-tape to start afresh\n", cli->dir);
             status = TS_EXIT_STATE;
             goto out;
         }
-        if (apply_tape(&v, p) && ts_vesicle_refresh(&v) != 0) {
+        if (changed && ts_vesicle_refresh(&v) != 0) {
             status = TS_EXIT_INTERNAL;
             goto out;
         }
@@ -294,7 +317,7 @@ static int run(const ts_cli *cli, ts_tape *tape)
         continuing = true;
     } else {
         if (has_outputs(cli)) {
-            if (!cli->force_from_tape) {
+            if (!cli->force_from_tape && !cli->restore_vtk) {
                 fprintf(stderr,
                         "trisurf: error: %s holds outputs of a run (%s, statistics.csv or timestep_*.vtu) but no "
                         "restart file %s;\n  use --force-from-tape to start afresh (the old outputs are moved to "
@@ -318,7 +341,7 @@ static int run(const ts_cli *cli, ts_tape *tape)
             long vit = -1;
             rc = ts_restore_vtu(cli->restore_vtk, p, &v, &vit, stderr);
             if (rc != 0) {
-                status = rc == 1 ? TS_EXIT_IO : TS_EXIT_STATE;
+                status = rc == TS_RESTORE_EIO ? TS_EXIT_IO : rc == TS_RESTORE_ENOMEM ? TS_EXIT_INTERNAL : TS_EXIT_STATE;
                 goto out;
             }
         } else {
@@ -331,7 +354,8 @@ static int run(const ts_cli *cli, ts_tape *tape)
             }
         }
         have_vesicle = true;
-        if (ts_center(&v) != 0) {
+        /* a restored snapshot was centred when it was written: centring again would only move bits */
+        if (!cli->restore_vtk && ts_center(&v) != 0) {
             status = TS_EXIT_INTERNAL;
             goto out;
         }

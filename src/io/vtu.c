@@ -997,6 +997,43 @@ int ts_vtu_attribute(const ts_vtu_reader *r, const char *element, const char *at
     return return_copy(r, a, value, err);
 }
 
+/* Depth-first walk below node for ts_vtu_each_element; *stop holds fn's first non-zero return, *oom
+ * is set if an element's text could not be copied. */
+static void each_element(xmlNodePtr node, const char *element, const char *attr,
+                         ts_vtu_element_fn fn, void *ctx, size_t *count, int *stop, bool *oom)
+{
+    for (; node && !*stop && !*oom; node = node->next) {
+        if (node->type != XML_ELEMENT_NODE) continue;
+        if (is_element(node, element)) {
+            xmlChar *a = attr ? xmlGetProp(node, (const xmlChar *)attr) : NULL;
+            xmlChar *text = xmlNodeGetContent(node);
+            if (!text) {
+                *oom = true;
+            } else {
+                if (count) (*count)++;
+                *stop = fn(ctx, (const char *)a, (const char *)text);
+            }
+            xmlFree(a);
+            xmlFree(text);
+        }
+        each_element(node->children, element, attr, fn, ctx, count, stop, oom);
+    }
+}
+
+int ts_vtu_each_element(const ts_vtu_reader *r, const char *element, const char *attr,
+                        ts_vtu_element_fn fn, void *ctx, size_t *count, FILE *err)
+{
+    int stop = 0;
+    bool oom = false;
+    if (count) *count = 0;
+    each_element(xmlDocGetRootElement(r->doc), element, attr, fn, ctx, count, &stop, &oom);
+    if (oom) {
+        report(err, r->path, "out of memory reading <%s>", element);
+        return TS_VTU_ENOMEM;
+    }
+    return stop;
+}
+
 int ts_vtu_read_array(const char *path, const char *name, double **out, size_t *n, int *ncomp,
                       FILE *err)
 {

@@ -58,6 +58,15 @@ int ts_vtu_text(const ts_vtu_reader *r, const char *element, char **text, FILE *
 int ts_vtu_attribute(const ts_vtu_reader *r, const char *element, const char *attr, char **value,
                      FILE *err);
 
+/* Every element called element, in document order (e.g. the field's <vtxn idx="i"> rows): calls
+ * fn(ctx, value, text) with value the element's attribute attr (NULL if attr is NULL or the element has
+ * no such attribute) and text its text content (entities decoded). Stops at the first non-zero return of
+ * fn and returns that value; otherwise returns TS_VTU_OK, also when there is no such element. *count (if
+ * not NULL) is the number of calls made. TS_VTU_ENOMEM (message on err) if the text cannot be copied. */
+typedef int (*ts_vtu_element_fn)(void *ctx, const char *value, const char *text);
+int ts_vtu_each_element(const ts_vtu_reader *r, const char *element, const char *attr,
+                        ts_vtu_element_fn fn, void *ctx, size_t *count, FILE *err);
+
 /* Atomic replacement of a file: write to "<path>.tmp", then ts_atomic_commit flushes, fsyncs, closes
  * and renames it over path. On any failure the temporary file is removed. */
 typedef struct ts_atomic_file {
