@@ -6,13 +6,17 @@
  *   2. build the effective text (overrides applied as the reference does, §9.3); replaced lines
  *      keep their line numbers and appended lines come after the file, so every line has an
  *      origin: a file line or "<command-line>";
- *   3. our scanner, which mirrors libconfuse 3.3's lexer and grammar for a flat list of scalar
- *      options, walks the effective text and reports every unknown key (with a suggestion), syntax
- *      error and type error with its true line, recording where each key was last set;
+ *   3. our scanner, which mirrors libconfuse 3.3's lexer and grammar for scalar options, the one
+ *      list option (binding_table) and the `species NAME { }` / `convert { }` sections, walks the
+ *      effective text and reports every unknown key (with a suggestion), syntax error and type
+ *      error with its true line, recording where each key was last set;
  *   4. libconfuse parses the same text (from the file itself when no override applies) and is the
  *      authority for the values; its own messages are shown only if our scanner found nothing (it
  *      stops at its first error, and 3.3 miscounts lines after every comment);
- *   5. range and cross-key checks, each citing the line where the key was set.
+ *   5. range and cross-key checks, each citing the line where the key was set;
+ *   6. the species table (from the sections, or from the legacy keys), the binding mode and
+ *      table, and the conversions; then the core's ts_params_check_species.
+ * Overrides (-c) set global keys only and never replace a line inside a section or a list.
  * Must not: touch the core beyond params.h, leak cfg_t, keep mutable globals. */
 #define _POSIX_C_SOURCE 200809L
 
@@ -39,7 +43,7 @@
  * Key table
  * ---------------------------------------------------------------------------------------------- */
 
-typedef enum { VT_INT, VT_FLOAT, VT_BOOL, VT_STR } value_type;
+typedef enum { VT_INT, VT_FLOAT, VT_BOOL, VT_STR, VT_LIST /* list of strings */ } value_type;
 typedef enum { ST_NONE, ST_INT, ST_LONG, ST_DOUBLE, ST_BOOL, ST_U64 } store_type;
 typedef enum {
     KIND_MODEL,       /* stored in ts_params */
@@ -103,8 +107,10 @@ struct key_spec {
     X(K_C0, "c0", VT_FLOAT, FIELD(c0), KIND_MODEL, R_ANY, 0, 0, 0, NULL)                           \
     X(K_W, "w", VT_FLOAT, FIELD(w), KIND_MODEL, R_ANY, 0, 0, 0, NULL)                              \
     X(K_F, "F", VT_FLOAT, FIELD(f), KIND_MODEL, R_ANY, 0, 0, 0, NULL)                              \
-    X(K_BOND, "bond_model", VT_INT, FIELD(bond_model), KIND_MODEL, R_SET, 0, 0, BIT(0) | BIT(1),   \
-      NULL)                                                                                        \
+    X(K_BOND, "bond_model", VT_INT, FIELD(bond_model), KIND_MODEL, R_SET, 0, 0,                    \
+      BIT(0) | BIT(1) | BIT(2) | BIT(3), NULL)                                                     \
+    X(K_BINDING, "binding", VT_STR, NOFIELD, KIND_MODEL, R_ANY, 0, 0, 0, NULL)                     \
+    X(K_BTABLE, "binding_table", VT_LIST, NOFIELD, KIND_MODEL, R_ANY, 0, 0, 0, NULL)               \
     X(K_CURV, "curvature_model", VT_INT, FIELD(curvature_model), KIND_MODEL, R_SET, 0, 0,          \
       BIT(0) | BIT(1) | BIT(2), NULL)                                                              \
     X(K_FORCE, "force_model", VT_INT, FIELD(force_model), KIND_MODEL, R_SET, 0, 0,                 \
@@ -210,6 +216,72 @@ static int find_key(const char *name)
 {
     for (int k = 0; k < NKEYS; k++)
         if (strcmp(KEYS[k].name, name) == 0)
+            return k;
+    return -1;
+}
+
+/* ------------------------------------------------------------------------------------------------
+ * Sections: `species NAME { key = value ... }` and `convert { key = value ... }`
+ * ---------------------------------------------------------------------------------------------- */
+
+typedef enum { SEC_SPECIES, SEC_CONVERT, NSECKINDS } sec_kind;
+static const char *const SEC_NAMES[NSECKINDS] = {"species", "convert"};
+#define IN_SP (1u << SEC_SPECIES)
+#define IN_CV (1u << SEC_CONVERT)
+#define FORCE_MODELS (BIT(0) | BIT(1) | BIT(2) | BIT(3) | BIT(16) | BIT(17))
+
+/* X(id, name, value type, store, sections, rule, lo, hi, set); the rules of the keys that are also
+ * global keys are those of the global keys. */
+// clang-format off
+#define SECTION_KEYS(X)                                                                            \
+    X(S_COUNT, "count", VT_INT, ST_INT, IN_SP, R_GE, 0, 0, 0)                                      \
+    X(S_FRACTION, "fraction", VT_FLOAT, ST_DOUBLE, IN_SP | IN_CV, R_GE_LE, 0, 1, 0)                \
+    X(S_C0, "c0", VT_FLOAT, ST_DOUBLE, IN_SP, R_ANY, 0, 0, 0)                                      \
+    X(S_W, "w", VT_FLOAT, ST_DOUBLE, IN_SP, R_ANY, 0, 0, 0)                                        \
+    X(S_F, "F", VT_FLOAT, ST_DOUBLE, IN_SP, R_ANY, 0, 0, 0)                                        \
+    X(S_XK0, "xk0", VT_FLOAT, ST_DOUBLE, IN_SP, R_GE, 0, 0, 0)                                     \
+    X(S_XK2, "xk2", VT_FLOAT, ST_DOUBLE, IN_SP, R_ANY, 0, 0, 0)                                    \
+    X(S_FORCE, "force_model", VT_INT, ST_INT, IN_SP, R_SET, 0, 0, FORCE_MODELS)                   \
+    X(S_VSTR, "vicsek_strength", VT_FLOAT, ST_DOUBLE, IN_SP, R_ANY, 0, 0, 0)                       \
+    X(S_VRAD, "vicsek_radius", VT_FLOAT, ST_DOUBLE, IN_SP, R_GE, 0, 0, 0)                          \
+    X(S_INHIB, "inhibitor", VT_STR, ST_NONE, IN_SP, R_ANY, 0, 0, 0)                                \
+    X(S_ADHSTR, "adhesion_strength", VT_FLOAT, ST_DOUBLE, IN_SP, R_ANY, 0, 0, 0)                   \
+    X(S_TYPE, "type", VT_INT, ST_INT, IN_SP, R_GE_LE, 0, 255, 0)                                   \
+    X(S_FROM, "from", VT_STR, ST_NONE, IN_CV, R_ANY, 0, 0, 0)                                      \
+    X(S_TO, "to", VT_STR, ST_NONE, IN_CV, R_ANY, 0, 0, 0)                                          \
+    X(S_AT, "at_iteration", VT_INT, ST_LONG, IN_CV, R_GE, 0, 0, 0)
+// clang-format on
+
+#define SKEY_ID(id, ...) id,
+enum skey_id { SECTION_KEYS(SKEY_ID) NSKEYS };
+#define SKEY_SPEC(id, name, type, st, in, rule, lo, hi, set)                                       \
+    {name, type, st, 0, KIND_MODEL, rule, lo, hi, set, NULL},
+static const struct key_spec SKEYS[NSKEYS] = {SECTION_KEYS(SKEY_SPEC)};
+#define SKEY_IN(id, name, type, st, in, ...) in,
+static const unsigned SKEY_SECTIONS[NSKEYS] = {SECTION_KEYS(SKEY_IN)};
+
+static int find_skey(const char *name, unsigned sections)
+{
+    for (int k = 0; k < NSKEYS; k++)
+        if ((SKEY_SECTIONS[k] & sections) && strcmp(SKEYS[k].name, name) == 0)
+            return k;
+    return -1;
+}
+
+/* "species", "convert" or "species and convert": the sections a key belongs to. */
+static const char *skey_sections(const char *name)
+{
+    int k = find_skey(name, IN_SP | IN_CV);
+    if (k < 0)
+        return "no";
+    unsigned in = SKEY_SECTIONS[k];
+    return in == (IN_SP | IN_CV) ? "species and convert" : in == IN_CV ? "convert" : "species";
+}
+
+static int find_section(const char *name)
+{
+    for (int k = 0; k < NSECKINDS; k++)
+        if (strcmp(SEC_NAMES[k], name) == 0)
             return k;
     return -1;
 }
@@ -453,6 +525,7 @@ struct lexer {
     int ninside;
     bool have_peek;
     struct token peek;
+    bool in_section; /* error recovery stops at a '}' (the end of the section) */
 };
 
 static bool word_char(unsigned char c)
@@ -784,16 +857,22 @@ static bool ascii_caseeq(const char *a, const char *b)
 
 /* Convert text as libconfuse 3.3's cfg_setopt does (strtol base 0, strtod, true/false, yes/no,
  * on/off); an empty value is refused here although libconfuse takes "" as 0. Reports errors. */
-static bool convert(struct load *ld, int key, const char *text, int line, union value *v)
+static const char *const SEMICOLON_HINT =
+    " (';' does not end an assignment in a tape: use a new line or a blank)";
+
+static bool convert_spec(struct load *ld, const struct key_spec *ks, const char *text, int line,
+                         union value *v)
 {
-    const struct key_spec *ks = &KEYS[key];
+    /* ';' is a word character for libconfuse: "count = 3;" has the value "3;" */
+    size_t tl = strlen(text);
+    const char *hint = tl > 1 && text[tl - 1] == ';' ? SEMICOLON_HINT : "";
     char *end;
     switch (ks->type) {
     case VT_INT:
         errno = 0;
         v->i = strtol(text, &end, 0);
         if (*text == '\0' || *end != '\0') {
-            error_line(ld, line, "%s expects an integer, got '%s'", ks->name, text);
+            error_line(ld, line, "%s expects an integer, got '%s'%s", ks->name, text, hint);
             return false;
         }
         if (errno == ERANGE) {
@@ -805,7 +884,7 @@ static bool convert(struct load *ld, int key, const char *text, int line, union 
         errno = 0;
         v->f = strtod(text, &end);
         if (*text == '\0' || *end != '\0') {
-            error_line(ld, line, "%s expects a number, got '%s'", ks->name, text);
+            error_line(ld, line, "%s expects a number, got '%s'%s", ks->name, text, hint);
             return false;
         }
         if (errno == ERANGE) {
@@ -828,6 +907,7 @@ static bool convert(struct load *ld, int key, const char *text, int line, union 
     case VT_STR:
         v->s = text;
         return true;
+    case VT_LIST: return false;
     }
     return false;
 }
@@ -871,11 +951,12 @@ static int edit_distance(const char *a, const char *b)
     return d[na % 3][nb];
 }
 
-static const char *suggest_key(const char *word)
+/* The closest of names[0..n) to word, if close enough to be a likely typo. */
+static const char *closest(const char *word, const char *const *names, int n)
 {
     int best = -1, bestd = 0;
-    for (int k = 0; k < NKEYS; k++) {
-        int d = edit_distance(word, KEYS[k].name);
+    for (int k = 0; k < n; k++) {
+        int d = edit_distance(word, names[k]);
         if (d >= 0 && (best < 0 || d < bestd)) {
             best = k;
             bestd = d;
@@ -884,7 +965,12 @@ static const char *suggest_key(const char *word)
     int limit = (int)strlen(word) / 3;
     if (limit < 1)
         limit = 1;
-    return best >= 0 && bestd <= limit ? KEYS[best].name : NULL;
+    return best >= 0 && bestd <= limit ? names[best] : NULL;
+}
+
+static const char *suggest_key(const char *word)
+{
+    return closest(word, KEY_NAMES, NKEYS);
 }
 
 static void unknown_key(struct load *ld, struct origin at, const char *word, const char *context)
@@ -892,7 +978,7 @@ static void unknown_key(struct load *ld, struct origin at, const char *word, con
     bool is_name = (word[0] >= 'A' && word[0] <= 'Z') || (word[0] >= 'a' && word[0] <= 'z') ||
                    word[0] == '_';
     if (!is_name && !context) {
-        error_at(ld, at, "expected a key, got '%s'", word);
+        error_at(ld, at, "expected a key, got '%s'%s", word, word[0] == ';' ? SEMICOLON_HINT : "");
         return;
     }
     for (size_t r = 0; r < sizeof RENAMED / sizeof RENAMED[0]; r++) {
@@ -904,6 +990,12 @@ static void unknown_key(struct load *ld, struct origin at, const char *word, con
             return;
         }
     }
+    int sk = find_skey(word, IN_SP | IN_CV);
+    if (sk >= 0) {
+        error_at(ld, at, "unknown key '%s'%s%s: '%s' is a key of %s sections, not a global key",
+                 word, context ? " in " : "", context ? context : "", word, skey_sections(word));
+        return;
+    }
     const char *s = suggest_key(word);
     if (s)
         error_at(ld, at, "unknown key '%s'%s%s; did you mean '%s'?", word, context ? " in " : "",
@@ -911,6 +1003,41 @@ static void unknown_key(struct load *ld, struct origin at, const char *word, con
     else
         error_at(ld, at, "unknown key '%s'%s%s (the accepted keys are listed in docs/tape.md)",
                  word, context ? " in " : "", context ? context : "");
+}
+
+/* An unknown key inside a section; where describes it ("species 'convex'", "convert section"). */
+static void unknown_section_key(struct load *ld, int line, sec_kind kind, const char *word,
+                                const char *where)
+{
+    const unsigned in = 1u << kind;
+    const char *names[NSKEYS];
+    int n = 0;
+    for (int k = 0; k < NSKEYS; k++)
+        if (SKEY_SECTIONS[k] & in)
+            names[n++] = SKEYS[k].name;
+    if (find_key(word) >= 0) {
+        error_line(ld, line,
+                   "unknown key '%s' in %s: '%s' is a global key; set it outside the section", word,
+                   where, word);
+        return;
+    }
+    int other = find_skey(word, (IN_SP | IN_CV) & ~in);
+    if (other >= 0) {
+        error_line(ld, line, "unknown key '%s' in %s: '%s' is a key of %s sections", word, where,
+                   word, kind == SEC_SPECIES ? "convert" : "species");
+        return;
+    }
+    const char *s = closest(word, names, n);
+    char list[256] = "";
+    for (int k = 0; k < n; k++) {
+        strcat(list, k ? ", " : "");
+        strcat(list, names[k]);
+    }
+    if (s)
+        error_line(ld, line, "unknown key '%s' in %s; did you mean '%s'?", word, where, s);
+    else
+        error_line(ld, line, "unknown key '%s' in %s%s (the keys of %s sections: %s)", word, where,
+                   word[0] == ';' ? SEMICOLON_HINT : "", SEC_NAMES[kind], list);
 }
 
 /* ------------------------------------------------------------------------------------------------
@@ -922,7 +1049,7 @@ static void resync(struct lexer *lx, int line)
 {
     for (;;) {
         const struct token *p = lex_peek(lx);
-        if (p->kind == TK_EOF || p->line != line)
+        if (p->kind == TK_EOF || p->line != line || (lx->in_section && p->kind == TK_RBRACE))
             return;
         struct token t;
         lex_next(lx, &t);
@@ -991,17 +1118,60 @@ static const char *tok_name(tok_kind k)
     return "?";
 }
 
+/* One `species NAME { ... }` or `convert { ... }` section, as scanned. */
+struct section {
+    sec_kind kind;
+    int line;    /* line of the section keyword */
+    char *title; /* species: the name as written */
+    int title_line;
+    struct keyval vals[NSKEYS];
+};
+
+/* One entry of the binding_table list. */
+struct list_item {
+    char *text;
+    int line;
+};
+
 struct scan_result {
     struct keyval vals[NKEYS];
     int legacy[4]; /* legacy keys in order of first appearance */
     int nlegacy;
     int legacy_line;
+    struct section *secs; /* in order of appearance, both kinds */
+    size_t nsecs, capsecs;
+    struct list_item *table; /* binding_table: the items of its last assignment */
+    size_t ntable, captable;
 };
 
-static void record(struct load *ld, struct scan_result *r, int key, int line, int seq,
-                   struct token *value)
+static void free_table(struct scan_result *r)
 {
-    struct keyval *kv = &r->vals[key];
+    for (size_t j = 0; j < r->ntable; j++)
+        free(r->table[j].text);
+    r->ntable = 0;
+}
+
+static void scan_result_free(struct scan_result *r)
+{
+    if (!r)
+        return;
+    for (int k = 0; k < NKEYS; k++)
+        free(r->vals[k].raw);
+    for (size_t j = 0; j < r->nsecs; j++) {
+        free(r->secs[j].title);
+        for (int k = 0; k < NSKEYS; k++)
+            free(r->secs[j].vals[k].raw);
+    }
+    free(r->secs);
+    free_table(r);
+    free(r->table);
+    free(r);
+}
+
+/* Set kv from the value token (taking its text) and convert it with ks. */
+static void set_keyval(struct load *ld, struct keyval *kv, const struct key_spec *ks, int line,
+                       int seq, struct token *value)
+{
     free(kv->raw);
     kv->raw = value->text;
     value->text = NULL;
@@ -1009,7 +1179,13 @@ static void record(struct load *ld, struct scan_result *r, int key, int line, in
     kv->line = line;
     kv->seq = seq;
     kv->v = (union value){0};
-    kv->valid = !value->bad && kv->raw && convert(ld, key, kv->raw, line, &kv->v);
+    kv->valid = !value->bad && kv->raw && convert_spec(ld, ks, kv->raw, line, &kv->v);
+}
+
+static void record(struct load *ld, struct scan_result *r, int key, int line, int seq,
+                   struct token *value)
+{
+    set_keyval(ld, &r->vals[key], &KEYS[key], line, seq, value);
     if (KEYS[key].kind == KIND_LEGACY) {
         bool seen = false;
         for (int j = 0; j < r->nlegacy; j++)
@@ -1030,6 +1206,253 @@ static void drop_rest(struct lexer *lx, int key_line)
         resync(lx, key_line);
 }
 
+/* `key` `=` seen up to the key; the value follows. Returns true with *v the value token, else
+ * reports and recovers. */
+static bool scan_assignment(struct load *ld, struct lexer *lx, const char *name, int line,
+                            struct token *v)
+{
+    const struct token *p = lex_peek(lx);
+    struct token t;
+    if (p->kind != TK_EQ) {
+        if (p->kind == TK_PLUSEQ)
+            error_line(ld, line, "%s takes one value: '+=' (append) is not allowed", name);
+        else
+            error_line(ld, line, "expected '=' after %s, got %s", name, tok_name(p->kind));
+        drop_rest(lx, line);
+        return false;
+    }
+    lex_next(lx, &t);
+    p = lex_peek(lx);
+    if (p->kind != TK_WORD) {
+        if (p->kind == TK_LBRACE) {
+            error_line(ld, line, "%s takes one value, not a list", name);
+            lex_next(lx, &t);
+            skip_group(lx, TK_RBRACE);
+        } else {
+            error_line(ld, line, "missing value after '%s =' (got %s)", name, tok_name(p->kind));
+            drop_rest(lx, line);
+        }
+        return false;
+    }
+    lex_next(lx, v);
+    return true;
+}
+
+static bool push_item(struct load *ld, struct scan_result *r, struct token *t)
+{
+    if (r->ntable == r->captable) {
+        size_t cap = r->captable ? 2 * r->captable : 8;
+        struct list_item *n = realloc(r->table, cap * sizeof *n);
+        if (!n) {
+            ld->oom = true;
+            return false;
+        }
+        r->table = n;
+        r->captable = cap;
+    }
+    r->table[r->ntable++] = (struct list_item){t->text, t->line};
+    t->text = NULL;
+    return true;
+}
+
+/* binding_table = {"a:b=w", ...} (or one string without braces); libconfuse also accepts a
+ * trailing comma. The last assignment wins. */
+static void scan_list(struct load *ld, struct lexer *lx, struct scan_result *r, int key, int line,
+                      int seq)
+{
+    const char *name = KEYS[key].name;
+    const struct token *p = lex_peek(lx);
+    struct token t;
+    if (p->kind != TK_EQ) {
+        if (p->kind == TK_PLUSEQ)
+            error_line(ld, line, "%s: '+=' (append) is not allowed; give the whole list", name);
+        else
+            error_line(ld, line, "expected '=' after %s, got %s", name, tok_name(p->kind));
+        drop_rest(lx, line);
+        return;
+    }
+    lex_next(lx, &t);
+    free_table(r);
+    struct keyval *kv = &r->vals[key];
+    free(kv->raw);
+    *kv = (struct keyval){.set = true, .valid = true, .line = line, .seq = seq};
+    p = lex_peek(lx);
+    if (p->kind == TK_WORD) {
+        lex_next(lx, &t);
+        kv->valid = !t.bad;
+        push_item(ld, r, &t);
+        tok_free(&t);
+        return;
+    }
+    if (p->kind != TK_LBRACE) {
+        error_line(ld, line, "missing value after '%s =' (got %s)", name, tok_name(p->kind));
+        kv->valid = false;
+        drop_rest(lx, line);
+        return;
+    }
+    lex_next(lx, &t);
+    bool want_item = true; /* an item (or '}') is expected next */
+    for (;;) {
+        lex_next(lx, &t);
+        if (t.kind == TK_COMMENT) {
+            /* libconfuse 3.3 returns comments as tokens and refuses them inside a list */
+            error_line(ld, t.line,
+                       "%s: a comment cannot be inside the list (only between assignments)", name);
+            kv->valid = false;
+            skip_group(lx, TK_RBRACE);
+            return;
+        }
+        if (t.kind == TK_EOF) {
+            error_line(ld, line, "unterminated list after '%s =' (missing '}')", name);
+            kv->valid = false;
+            return;
+        }
+        if (t.kind == TK_RBRACE)
+            return;
+        if (t.kind == TK_WORD && want_item) {
+            kv->valid = kv->valid && !t.bad;
+            push_item(ld, r, &t);
+            tok_free(&t);
+            want_item = false;
+            continue;
+        }
+        if (t.kind == TK_COMMA && !want_item) {
+            want_item = true;
+            continue;
+        }
+        error_line(ld, t.line,
+                   "%s: unexpected %s in the list; write the entries as quoted strings separated "
+                   "by commas: {\"a:b=1.0\", \"a:a=2\"}",
+                   name, tok_name(t.kind));
+        tok_free(&t);
+        kv->valid = false;
+        skip_group(lx, TK_RBRACE);
+        return;
+    }
+}
+
+static struct section *push_section(struct load *ld, struct scan_result *r)
+{
+    if (r->nsecs == r->capsecs) {
+        size_t cap = r->capsecs ? 2 * r->capsecs : 8;
+        struct section *n = realloc(r->secs, cap * sizeof *n);
+        if (!n) {
+            ld->oom = true;
+            return NULL;
+        }
+        r->secs = n;
+        r->capsecs = cap;
+    }
+    struct section *s = &r->secs[r->nsecs++];
+    memset(s, 0, sizeof *s);
+    return s;
+}
+
+/* After the keyword of a section: `NAME {` (species) or `{` (convert), the body and `}`. */
+static void scan_section(struct load *ld, struct lexer *lx, struct scan_result *r, sec_kind kind,
+                         int line, int *seq)
+{
+    const char *kw = SEC_NAMES[kind];
+    const struct token *p = lex_peek(lx);
+    struct token t;
+    char *title = NULL;
+    int title_line = line;
+    if (p->kind == TK_EQ || p->kind == TK_PLUSEQ) {
+        error_line(ld, line,
+                   "'%s' is a section, not a key: write %s", kw,
+                   kind == SEC_SPECIES ? "species NAME { count = ... }" : "convert { from = ... }");
+        skip_unknown(lx);
+        return;
+    }
+    if (kind == SEC_SPECIES) {
+        if (p->kind == TK_WORD) {
+            lex_next(lx, &t);
+            title = t.text;
+            title_line = t.line;
+            t.text = NULL;
+            p = lex_peek(lx);
+        } else {
+            error_line(ld, line, "a species section needs a name: species NAME { ... }");
+        }
+    } else if (p->kind == TK_WORD) {
+        error_line(ld, line, "a convert section has no name: convert { from = ... }");
+        lex_next(lx, &t);
+        tok_free(&t);
+        p = lex_peek(lx);
+    }
+    if (p->kind != TK_LBRACE) {
+        error_line(ld, title_line, "expected '{' after '%s%s%s', got %s", kw, title ? " " : "",
+                   title ? title : "", tok_name(p->kind));
+        free(title);
+        drop_rest(lx, title_line);
+        return;
+    }
+    lex_next(lx, &t);
+    struct section *s = push_section(ld, r);
+    if (!s) {
+        free(title);
+        return;
+    }
+    s->kind = kind;
+    s->line = line;
+    s->title = title;
+    s->title_line = title_line;
+    char where[96];
+    if (title)
+        snprintf(where, sizeof where, "species '%.40s'", title);
+    else
+        snprintf(where, sizeof where, "%s section", kw);
+    const bool outer = lx->in_section;
+    lx->in_section = true;
+    for (;;) {
+        lex_next(lx, &t);
+        if (t.kind == TK_COMMENT)
+            continue;
+        if (t.kind == TK_EOF) {
+            error_line(ld, line, "unterminated %s (missing '}')", where);
+            break;
+        }
+        if (t.kind == TK_RBRACE)
+            break;
+        if (t.kind != TK_WORD) {
+            error_line(ld, t.line, "unexpected %s in %s where a key was expected", tok_name(t.kind),
+                       where);
+            if (t.kind == TK_LBRACE)
+                skip_group(lx, TK_RBRACE);
+            else
+                resync(lx, t.line);
+            continue;
+        }
+        int kline = t.line;
+        if (find_section(t.text) >= 0) {
+            error_line(ld, kline, "a %s section cannot be inside %s", t.text, where);
+            tok_free(&t);
+            if (lex_peek(lx)->kind == TK_WORD) {
+                lex_next(lx, &t);
+                tok_free(&t);
+            }
+            skip_unknown(lx);
+            continue;
+        }
+        int key = find_skey(t.text, 1u << kind);
+        if (key < 0) {
+            if (!t.bad)
+                unknown_section_key(ld, kline, kind, t.text, where);
+            tok_free(&t);
+            skip_unknown(lx);
+            continue;
+        }
+        tok_free(&t);
+        struct token v;
+        if (scan_assignment(ld, lx, SKEYS[key].name, kline, &v)) {
+            /* push_section may not move s: sections do not nest */
+            set_keyval(ld, &s->vals[key], &SKEYS[key], kline, (*seq)++, &v);
+            tok_free(&v);
+        }
+    }
+    lx->in_section = outer;
+}
+
 static void scan(struct load *ld, const char *text, struct scan_result *r)
 {
     struct lexer lx = {.s = text, .line = 1, .ld = ld};
@@ -1047,6 +1470,12 @@ static void scan(struct load *ld, const char *text, struct scan_result *r)
             continue;
         }
         int line = t.line;
+        int sec = t.bad ? -1 : find_section(t.text);
+        if (sec >= 0) {
+            tok_free(&t);
+            scan_section(ld, &lx, r, (sec_kind)sec, line, &seq);
+            continue;
+        }
         int key = find_key(t.text);
         if (key < 0) {
             if (!t.bad)
@@ -1056,34 +1485,15 @@ static void scan(struct load *ld, const char *text, struct scan_result *r)
             continue;
         }
         tok_free(&t);
-        const char *name = KEYS[key].name;
-        const struct token *p = lex_peek(&lx);
-        if (p->kind != TK_EQ) {
-            if (p->kind == TK_PLUSEQ)
-                error_line(ld, line, "%s takes one value: '+=' (append) is not allowed", name);
-            else
-                error_line(ld, line, "expected '=' after %s, got %s", name, tok_name(p->kind));
-            drop_rest(&lx, line);
-            continue;
-        }
-        lex_next(&lx, &t);
-        p = lex_peek(&lx);
-        if (p->kind != TK_WORD) {
-            if (p->kind == TK_LBRACE) {
-                error_line(ld, line, "%s takes one value, not a list", name);
-                lex_next(&lx, &t);
-                skip_group(&lx, TK_RBRACE);
-            } else {
-                error_line(ld, line, "missing value after '%s =' (got %s)", name,
-                           tok_name(p->kind));
-                drop_rest(&lx, line);
-            }
+        if (KEYS[key].type == VT_LIST) {
+            scan_list(ld, &lx, r, key, line, seq++);
             continue;
         }
         struct token v;
-        lex_next(&lx, &v);
-        record(ld, r, key, line, seq++, &v);
-        tok_free(&v);
+        if (scan_assignment(ld, &lx, KEYS[key].name, line, &v)) {
+            record(ld, r, key, line, seq++, &v);
+            tok_free(&v);
+        }
     }
     if (lx.have_peek)
         tok_free(&lx.peek);
@@ -1121,24 +1531,125 @@ static void lc_error(cfg_t *cfg, const char *fmt, va_list ap)
              cfg->line);
 }
 
-/* Parse with libconfuse; on success fill lc[] (values) and lc_set[]. Returns 0 ok, 1 parse error,
- * -1 file error (errno set), -2 out of memory. */
-static int lc_parse(struct load *ld, const char *path, const char *text, union value lc[NKEYS],
-                    bool lc_set[NKEYS], char *lc_str[NKEYS])
+static bool same_value(value_type t, const union value *a, const union value *b)
 {
-    cfg_opt_t opts[NKEYS + 2];
-    for (int k = 0; k < NKEYS; k++) {
-        const char *n = KEYS[k].name;
-        switch (KEYS[k].type) {
-        case VT_INT: opts[k] = (cfg_opt_t)CFG_INT(n, 0, CFGF_NODEFAULT); break;
-        case VT_FLOAT: opts[k] = (cfg_opt_t)CFG_FLOAT(n, 0, CFGF_NODEFAULT); break;
-        case VT_BOOL: opts[k] = (cfg_opt_t)CFG_BOOL(n, cfg_false, CFGF_NODEFAULT); break;
-        case VT_STR: opts[k] = (cfg_opt_t)CFG_STR(n, 0, CFGF_NODEFAULT); break;
+    switch (t) {
+    case VT_INT: return a->i == b->i;
+    case VT_FLOAT: return a->f == b->f || (isnan(a->f) && isnan(b->f));
+    case VT_BOOL: return a->b == b->b;
+    case VT_STR: return strcmp(a->s, b->s) == 0;
+    case VT_LIST: return false;
+    }
+    return false;
+}
+
+static cfg_opt_t lc_opt(const struct key_spec *ks)
+{
+    const char *n = ks->name;
+    switch (ks->type) {
+    case VT_INT: return (cfg_opt_t)CFG_INT(n, 0, CFGF_NODEFAULT);
+    case VT_FLOAT: return (cfg_opt_t)CFG_FLOAT(n, 0, CFGF_NODEFAULT);
+    case VT_BOOL: return (cfg_opt_t)CFG_BOOL(n, cfg_false, CFGF_NODEFAULT);
+    case VT_STR: return (cfg_opt_t)CFG_STR(n, 0, CFGF_NODEFAULT);
+    case VT_LIST: return (cfg_opt_t)CFG_STR_LIST(n, 0, CFGF_NODEFAULT);
+    }
+    return (cfg_opt_t)CFG_END();
+}
+
+static cfg_opt_t lc_ctx_opt(struct load *ld)
+{
+    cfg_opt_t o = CFG_PTR_CB(CTX_OPT_NAME, 0, CFGF_NODEFAULT, NULL, NULL);
+    o.simple_value.ptr = (void **)(void *)ld;
+    return o;
+}
+
+/* The scanner's kv and libconfuse's option o must agree; then libconfuse's value is kept (for
+ * numbers: both convert with the same C functions, so this is a consistency check). */
+static void lc_agree(struct load *ld, struct keyval *kv, const struct key_spec *ks, cfg_opt_t *o,
+                     const char *what)
+{
+    bool set = o && cfg_opt_size(o) > 0;
+    union value v = {0};
+    if (set) {
+        switch (ks->type) {
+        case VT_INT: v.i = cfg_opt_getnint(o, 0); break;
+        case VT_FLOAT: v.f = cfg_opt_getnfloat(o, 0); break;
+        case VT_BOOL: v.b = cfg_opt_getnbool(o, 0) == cfg_true; break;
+        case VT_STR: {
+            const char *str = cfg_opt_getnstr(o, 0);
+            v.s = str ? str : "";
+            break;
+        }
+        case VT_LIST: break;
         }
     }
-    opts[NKEYS] = (cfg_opt_t)CFG_PTR_CB(CTX_OPT_NAME, 0, CFGF_NODEFAULT, NULL, NULL);
-    opts[NKEYS].simple_value.ptr = (void **)(void *)ld;
-    opts[NKEYS + 1] = (cfg_opt_t)CFG_END();
+    if (kv->set != set || (set && !same_value(ks->type, &kv->v, &v))) {
+        error_at(ld, origin_of_line(ld, kv->set ? kv->line : 0),
+                 "internal error: the tape scanner and libconfuse disagree on %s%s%s (please "
+                 "report this tape)",
+                 ks->name, what ? " in " : "", what ? what : "");
+        return;
+    }
+    if (set && ks->type != VT_STR)
+        kv->v = v;
+}
+
+static void lc_agree_sections(struct load *ld, cfg_t *cfg, struct scan_result *sr, sec_kind kind)
+{
+    const char *kw = SEC_NAMES[kind];
+    unsigned n = cfg_size(cfg, kw), i = 0;
+    for (size_t j = 0; j < sr->nsecs; j++) {
+        struct section *s = &sr->secs[j];
+        if (s->kind != kind)
+            continue;
+        cfg_t *sec = i < n ? cfg_getnsec(cfg, kw, i) : NULL;
+        i++;
+        const char *title = sec ? cfg_title(sec) : NULL;
+        bool same = sec && (kind != SEC_SPECIES ||
+                            (title && s->title && strcmp(title, s->title) == 0));
+        if (!same) {
+            error_at(ld, origin_of_line(ld, s->line),
+                     "internal error: the tape scanner and libconfuse disagree on the %s sections "
+                     "(please report this tape)",
+                     kw);
+            return;
+        }
+        char what[96];
+        snprintf(what, sizeof what, "%s section %u", kw, i);
+        for (int k = 0; k < NSKEYS; k++)
+            if (SKEY_SECTIONS[k] & (1u << kind))
+                lc_agree(ld, &s->vals[k], &SKEYS[k], cfg_getopt(sec, SKEYS[k].name), what);
+    }
+    if (i != n)
+        error_at(ld, (struct origin){0, false},
+                 "internal error: the tape scanner found %u %s sections, libconfuse %u (please "
+                 "report this tape)",
+                 i, kw, n);
+}
+
+/* Parse with libconfuse; if compare, check that it agrees with the scanner's sr and keep its
+ * values. Returns 0 ok, 1 parse error, -1 file error (errno set), -2 out of memory. */
+static int lc_parse(struct load *ld, const char *path, const char *text, struct scan_result *sr,
+                    bool compare)
+{
+    cfg_opt_t sub[NSECKINDS][NSKEYS + 2];
+    for (int kind = 0; kind < NSECKINDS; kind++) {
+        int n = 0;
+        for (int k = 0; k < NSKEYS; k++)
+            if (SKEY_SECTIONS[k] & (1u << kind))
+                sub[kind][n++] = lc_opt(&SKEYS[k]);
+        sub[kind][n++] = lc_ctx_opt(ld);
+        sub[kind][n] = (cfg_opt_t)CFG_END();
+    }
+    cfg_opt_t opts[NKEYS + NSECKINDS + 2];
+    for (int k = 0; k < NKEYS; k++)
+        opts[k] = lc_opt(&KEYS[k]);
+    opts[NKEYS + SEC_SPECIES] = (cfg_opt_t)CFG_SEC(SEC_NAMES[SEC_SPECIES], sub[SEC_SPECIES],
+                                                   CFGF_MULTI | CFGF_TITLE | CFGF_NO_TITLE_DUPES);
+    opts[NKEYS + SEC_CONVERT] =
+        (cfg_opt_t)CFG_SEC(SEC_NAMES[SEC_CONVERT], sub[SEC_CONVERT], CFGF_MULTI);
+    opts[NKEYS + NSECKINDS] = lc_ctx_opt(ld);
+    opts[NKEYS + NSECKINDS + 1] = (cfg_opt_t)CFG_END();
 
     cfg_t *cfg = cfg_init(opts, CFGF_NONE);
     if (!cfg)
@@ -1148,39 +1659,32 @@ static int lc_parse(struct load *ld, const char *path, const char *text, union v
     int rc = path ? cfg_parse(cfg, path) : cfg_parse_buf(cfg, text);
     int saved_errno = errno;
     int ret = rc == CFG_SUCCESS ? 0 : rc == CFG_FILE_ERROR ? -1 : 1;
-    for (int k = 0; k < NKEYS && ret == 0; k++) {
-        cfg_opt_t *o = cfg_getopt(cfg, KEYS[k].name);
-        lc_set[k] = o && cfg_opt_size(o) > 0;
-        if (!lc_set[k])
-            continue;
-        switch (KEYS[k].type) {
-        case VT_INT: lc[k].i = cfg_opt_getnint(o, 0); break;
-        case VT_FLOAT: lc[k].f = cfg_opt_getnfloat(o, 0); break;
-        case VT_BOOL: lc[k].b = cfg_opt_getnbool(o, 0) == cfg_true; break;
-        case VT_STR: {
-            const char *s = cfg_opt_getnstr(o, 0);
-            lc_str[k] = dup_string(s ? s : "");
-            if (!lc_str[k])
-                ret = -2;
-            lc[k].s = lc_str[k];
-            break;
+    if (ret == 0 && compare) {
+        for (int k = 0; k < NKEYS; k++) {
+            cfg_opt_t *o = cfg_getopt(cfg, KEYS[k].name);
+            if (KEYS[k].type != VT_LIST) {
+                lc_agree(ld, &sr->vals[k], &KEYS[k], o, NULL);
+                continue;
+            }
+            /* the list: same items */
+            unsigned n = o ? cfg_opt_size(o) : 0;
+            bool same = n == sr->ntable;
+            for (unsigned j = 0; same && j < n; j++) {
+                const char *item = cfg_opt_getnstr(o, j);
+                same = item && sr->table[j].text && strcmp(item, sr->table[j].text) == 0;
+            }
+            if (!same)
+                error_at(ld, origin_of_line(ld, sr->vals[k].set ? sr->vals[k].line : 0),
+                         "internal error: the tape scanner and libconfuse disagree on %s (please "
+                         "report this tape)",
+                         KEYS[k].name);
         }
-        }
+        for (int kind = 0; kind < NSECKINDS; kind++)
+            lc_agree_sections(ld, cfg, sr, (sec_kind)kind);
     }
     cfg_free(cfg);
     errno = saved_errno;
     return ret;
-}
-
-static bool same_value(value_type t, const union value *a, const union value *b)
-{
-    switch (t) {
-    case VT_INT: return a->i == b->i;
-    case VT_FLOAT: return a->f == b->f || (isnan(a->f) && isnan(b->f));
-    case VT_BOOL: return a->b == b->b;
-    case VT_STR: return strcmp(a->s, b->s) == 0;
-    }
-    return false;
 }
 
 /* ------------------------------------------------------------------------------------------------
@@ -1248,11 +1752,11 @@ static struct origin origin_of_key(const struct load *ld, const struct keyval *k
     return kv->set ? origin_of_line(ld, kv->line) : (struct origin){0, false};
 }
 
-static void check_key(struct load *ld, int key, const struct keyval *kv)
+static void check_spec(struct load *ld, const struct key_spec *ks, int key,
+                       const struct keyval *kv)
 {
-    const struct key_spec *ks = &KEYS[key];
     struct origin at = origin_of_key(ld, kv);
-    if (ks->type == VT_BOOL || ks->type == VT_STR)
+    if (ks->type == VT_BOOL || ks->type == VT_STR || ks->type == VT_LIST)
         return;
     if (ks->type == VT_FLOAT && !isfinite(kv->v.f)) {
         error_at(ld, at, "%s = %s is not a finite number", ks->name, kv->raw);
@@ -1287,12 +1791,17 @@ static void check_key(struct load *ld, int key, const struct keyval *kv)
         error_at(ld, at, "%s = %s is out of range (allowed: %s)", ks->name, kv->raw, allowed);
 }
 
+static void check_key(struct load *ld, int key, const struct keyval *kv)
+{
+    check_spec(ld, &KEYS[key], key, kv);
+}
+
 /* Checks across keys, on the values that passed their own checks. */
 static void check_cross(struct load *ld, const struct keyval *vals, const bool *ok,
-                        const ts_params *p)
+                        const ts_params *p, bool have_species)
 {
-    /* number_of_vertices_with_c0 <= N = 5 nshell^2 + 2 */
-    if (ok[K_NSHELL] && ok[K_NCMC]) {
+    /* number_of_vertices_with_c0 <= N = 5 nshell^2 + 2 (species sections check their counts) */
+    if (ok[K_NSHELL] && ok[K_NCMC] && !have_species) {
         long n = 5L * p->nshell * p->nshell + 2;
         if (p->ncmc > n) {
             const struct keyval *at = vals[K_NCMC].set ? &vals[K_NCMC] : &vals[K_NSHELL];
@@ -1346,6 +1855,397 @@ static void store(ts_params *p, int key, const union value *v)
 }
 
 /* ------------------------------------------------------------------------------------------------
+ * Species, binding and conversions (after the keys have been stored)
+ * ---------------------------------------------------------------------------------------------- */
+
+static bool blank(char c)
+{
+    return c == ' ' || c == '\t';
+}
+
+/* "at line N" or "on the command line": where kv was set. */
+static const char *where_set(const struct load *ld, const struct keyval *kv, char *buf, size_t n)
+{
+    struct origin o = origin_of_key(ld, kv);
+    if (o.cmdline)
+        snprintf(buf, n, "on the command line");
+    else
+        snprintf(buf, n, "at line %d", kv->line);
+    return buf;
+}
+
+/* A species name: a letter or '_', then letters, digits, '_', '-' or '.'; at most 31 characters. */
+static bool valid_name(const char *s)
+{
+    size_t n = strlen(s);
+    if (n == 0 || n >= sizeof(((ts_species *)0)->name))
+        return false;
+    for (size_t i = 0; i < n; i++) {
+        char c = s[i];
+        bool alpha = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_';
+        bool other = (c >= '0' && c <= '9') || c == '-' || c == '.';
+        if (!alpha && !(i > 0 && other))
+            return false;
+    }
+    return true;
+}
+
+static int species_index(const ts_params *p, const char *name)
+{
+    for (int s = 0; s < p->nspecies; s++)
+        if (strcmp(p->species[s].name, name) == 0)
+            return s;
+    return -1;
+}
+
+static void unknown_species(struct load *ld, struct origin at, const char *name,
+                            const char *context, const ts_params *p)
+{
+    const char *names[TS_MAX_SPECIES];
+    char list[TS_MAX_SPECIES * 34] = "";
+    for (int s = 0; s < p->nspecies; s++) {
+        names[s] = p->species[s].name;
+        strcat(list, s ? ", " : "");
+        strcat(list, names[s]);
+    }
+    const char *near = closest(name, names, p->nspecies);
+    if (near)
+        error_at(ld, at, "unknown species '%s' in %s; did you mean '%s'? (the species are: %s)",
+                 name, context, near, list);
+    else
+        error_at(ld, at, "unknown species '%s' in %s (the species are: %s)", name, context, list);
+}
+
+static bool sec_ok(const struct section *s, int k)
+{
+    return s->vals[k].set && s->vals[k].valid;
+}
+
+static const char *const BINDING_NAMES[] = {"universal", "type", "exclusive", "table"};
+static const char *const BOND_MODEL_WHAT[] = {"universal", "exclusive by type",
+                                              "exclusive by species", "table"};
+
+/* p->species[] from the species sections (or from the legacy keys if there is none); the lines of
+ * the sections in sp_line[] (0 for the legacy species). */
+static void build_species(struct load *ld, const struct scan_result *sr, const bool *ok,
+                          ts_params *p, int sp_line[TS_MAX_SPECIES])
+{
+    const struct section *first = NULL;
+    for (size_t j = 0; j < sr->nsecs && !first; j++)
+        if (sr->secs[j].kind == SEC_SPECIES)
+            first = &sr->secs[j];
+    memset(sp_line, 0, TS_MAX_SPECIES * sizeof *sp_line);
+    if (!first) {
+        ts_params_legacy_species(p);
+        return;
+    }
+    static const int legacy_keys[] = {K_NCMC, K_C0, K_W, K_F};
+    for (size_t j = 0; j < sizeof legacy_keys / sizeof *legacy_keys; j++) {
+        const struct keyval *kv = &sr->vals[legacy_keys[j]];
+        char w[32];
+        if (kv->set)
+            error_at(ld, origin_of_key(ld, kv),
+                     "%s set %s while species sections define the CMC (line %d)",
+                     KEYS[legacy_keys[j]].name, where_set(ld, kv, w, sizeof w), first->line);
+    }
+    const bool have_n = ok[K_NSHELL];
+    const long nv = 5L * p->nshell * p->nshell + 2;
+
+    ts_species *bare = &p->species[0];
+    memset(bare, 0, sizeof *bare);
+    snprintf(bare->name, sizeof bare->name, "membrane");
+    bare->type = TS_TYPE_BARE;
+    bare->kappa = p->kappa;
+    bare->adhesion = p->adhesion_strength;
+    bare->force_model = p->force_model;
+    p->species_count[0] = 0;
+
+    int ns = 1;
+    long total = 0;
+    bool overlap_reported = false;
+    for (size_t j = 0; j < sr->nsecs; j++) {
+        const struct section *s = &sr->secs[j];
+        if (s->kind != SEC_SPECIES)
+            continue;
+        if (ns == TS_MAX_SPECIES) {
+            error_line(ld, s->line,
+                       "too many species: at most %d species sections (species 0 is the membrane, "
+                       "and there are at most %d species)",
+                       TS_MAX_SPECIES - 1, TS_MAX_SPECIES);
+            break;
+        }
+        if (!s->title)
+            continue; /* reported by the scanner */
+        const char *name = s->title;
+        bool name_ok = true;
+        if (!valid_name(name)) {
+            error_line(ld, s->title_line,
+                       "species name '%s' is not allowed: a name is a letter or '_' followed by "
+                       "letters, digits, '_', '-' or '.', at most %zu characters",
+                       name, sizeof bare->name - 1);
+            name_ok = false;
+        } else if (strcmp(name, "membrane") == 0) {
+            error_line(ld, s->title_line,
+                       "species name 'membrane' is reserved for the bare membrane (species 0)");
+            name_ok = false;
+        } else {
+            for (size_t i = 0; i < j; i++) {
+                const struct section *o = &sr->secs[i];
+                if (o->kind == SEC_SPECIES && o->title && strcmp(o->title, name) == 0) {
+                    error_line(ld, s->title_line,
+                               "duplicate species name '%s' (first defined at line %d)", name,
+                               o->title_line);
+                    name_ok = false;
+                    break;
+                }
+            }
+        }
+        const struct keyval *v = s->vals;
+        if (v[S_COUNT].set && v[S_FRACTION].set)
+            error_line(ld, s->line,
+                       "species '%s' sets both count (line %d) and fraction (line %d): give "
+                       "exactly one",
+                       name, v[S_COUNT].line, v[S_FRACTION].line);
+        else if (!v[S_COUNT].set && !v[S_FRACTION].set)
+            error_line(ld, s->line,
+                       "species '%s' needs a count (number of vertices) or a fraction (of the N = "
+                       "5*nshell^2+2 vertices)",
+                       name);
+        static const int required[] = {S_C0, S_W, S_F};
+        for (size_t r = 0; r < sizeof required / sizeof *required; r++)
+            if (!v[required[r]].set)
+                error_line(ld, s->line,
+                           "species '%s' has no %s (c0, w and F are required in a species section)",
+                           name, SKEYS[required[r]].name);
+
+        ts_species sp;
+        memset(&sp, 0, sizeof sp);
+        snprintf(sp.name, sizeof sp.name, "%s", name_ok ? name : "?");
+        sp.type = TS_TYPE_CMC;
+        sp.kappa = p->kappa;
+        sp.kappa2 = p->kappa2;
+        sp.adhesion = p->adhesion_strength;
+        sp.force_model = p->force_model;
+        sp.vicsek_strength = p->vicsek_strength;
+        sp.vicsek_radius = p->vicsek_radius;
+        sp.inhibitor = TS_INHIBITOR_BY_C0;
+        if (sec_ok(s, S_C0))
+            sp.c0 = v[S_C0].v.f;
+        if (sec_ok(s, S_W))
+            sp.w = v[S_W].v.f;
+        if (sec_ok(s, S_F))
+            sp.f = v[S_F].v.f;
+        if (sec_ok(s, S_XK0))
+            sp.kappa = v[S_XK0].v.f;
+        if (sec_ok(s, S_XK2))
+            sp.kappa2 = v[S_XK2].v.f;
+        if (sec_ok(s, S_ADHSTR))
+            sp.adhesion = v[S_ADHSTR].v.f;
+        if (sec_ok(s, S_FORCE))
+            sp.force_model = (int)v[S_FORCE].v.i;
+        if (sec_ok(s, S_VSTR))
+            sp.vicsek_strength = v[S_VSTR].v.f;
+        if (sec_ok(s, S_VRAD))
+            sp.vicsek_radius = v[S_VRAD].v.f;
+        if (sec_ok(s, S_TYPE))
+            sp.type = (uint8_t)v[S_TYPE].v.i;
+        if (sec_ok(s, S_INHIB)) {
+            const char *x = v[S_INHIB].raw;
+            if (strcmp(x, "auto") == 0)
+                sp.inhibitor = TS_INHIBITOR_BY_C0;
+            else if (strcmp(x, "yes") == 0)
+                sp.inhibitor = TS_INHIBITOR_YES;
+            else if (strcmp(x, "no") == 0)
+                sp.inhibitor = TS_INHIBITOR_NO;
+            else
+                error_line(ld, v[S_INHIB].line,
+                           "inhibitor = %s is not allowed (allowed values: auto (inhibits if "
+                           "c0 < 0), yes, no)",
+                           x);
+        }
+        long count = 0;
+        if (sec_ok(s, S_COUNT))
+            count = v[S_COUNT].v.i;
+        else if (sec_ok(s, S_FRACTION) && have_n)
+            count = (long)floor(v[S_FRACTION].v.f * (double)nv + 0.5);
+        total += count;
+        if (have_n && total > nv && !overlap_reported) {
+            error_line(ld, s->line,
+                       "species '%s' (%ld vertices): the species counts add up to %ld, more than "
+                       "the N = 5*nshell^2+2 = %ld vertices (nshell = %d): overlapping counts",
+                       name, count, total, nv, p->nshell);
+            overlap_reported = true;
+        }
+        p->species[ns] = sp;
+        p->species_count[ns] = count > INT_MAX ? INT_MAX : (int)count;
+        sp_line[ns] = s->line;
+        ns++;
+    }
+    p->nspecies = ns;
+    p->ncmc = total > INT_MAX ? INT_MAX : (int)total;
+}
+
+/* bond_model / binding, and binding_table. */
+static void build_binding(struct load *ld, const struct scan_result *sr, const bool *ok,
+                          ts_params *p)
+{
+    const struct keyval *bk = &sr->vals[K_BINDING], *bm = &sr->vals[K_BOND];
+    char w[32];
+    if (bk->set && bk->valid) {
+        int mode = -1;
+        for (int m = 0; m < 4; m++)
+            if (strcmp(bk->raw, BINDING_NAMES[m]) == 0)
+                mode = m;
+        if (mode < 0)
+            error_at(ld, origin_of_key(ld, bk),
+                     "binding = %s is not allowed (allowed values: universal, type, exclusive, "
+                     "table)",
+                     bk->raw);
+        else if (bm->set && ok[K_BOND] && p->bond_model != mode)
+            error_at(ld, origin_of_key(ld, bk),
+                     "binding = %s (bond_model %d) disagrees with bond_model = %d set %s; set one "
+                     "of them",
+                     bk->raw, mode, p->bond_model, where_set(ld, bm, w, sizeof w));
+        else
+            p->bond_model = mode;
+    }
+    const struct keyval *tk = &sr->vals[K_BTABLE];
+    const bool table_mode = p->bond_model == TS_BOND_TABLE;
+    if (tk->set && tk->valid && sr->ntable > 0 && !table_mode) {
+        error_at(ld, origin_of_key(ld, tk),
+                 "binding_table is set but the bond model is %d (%s): the table is used only with "
+                 "binding = table (bond_model = 3)",
+                 p->bond_model,
+                 p->bond_model >= 0 && p->bond_model < 4 ? BOND_MODEL_WHAT[p->bond_model] : "?");
+        return;
+    }
+    if (!table_mode || (tk->set && !tk->valid))
+        return;
+    if (!tk->set || sr->ntable == 0) {
+        const struct keyval *at = bk->set ? bk : bm;
+        note_at(ld, origin_of_key(ld, at),
+                "the bond model is the table (binding = table) but binding_table has no entry: no "
+                "two vertices bind");
+        return;
+    }
+    int pair_line[TS_MAX_SPECIES][TS_MAX_SPECIES] = {{0}};
+    for (size_t j = 0; j < sr->ntable; j++) {
+        const char *e = sr->table[j].text;
+        struct origin at = origin_of_line(ld, sr->table[j].line);
+        const char *colon = strchr(e, ':'), *eq = strchr(e, '=');
+        if (!colon || !eq || eq < colon) {
+            error_at(ld, at,
+                     "binding_table entry \"%s\" is not of the form \"a:b=w\" (two species names "
+                     "and a binding strength)",
+                     e);
+            continue;
+        }
+        char a[64], b[64], num[64];
+        const char *parts[3][2] = {{e, colon}, {colon + 1, eq}, {eq + 1, e + strlen(e)}};
+        char *out[3] = {a, b, num};
+        bool too_long = false;
+        for (int k = 0; k < 3; k++) {
+            const char *x = parts[k][0], *y = parts[k][1];
+            while (x < y && blank(*x))
+                x++;
+            while (y > x && blank(y[-1]))
+                y--;
+            if ((size_t)(y - x) >= sizeof a) {
+                too_long = true;
+                y = x + sizeof a - 1;
+            }
+            memcpy(out[k], x, (size_t)(y - x));
+            out[k][y - x] = '\0';
+        }
+        int sa = species_index(p, a), sb = species_index(p, b);
+        char context[128];
+        snprintf(context, sizeof context, "binding_table entry \"%.80s\"", e);
+        if (too_long || sa < 0 || sb < 0) {
+            if (sa < 0)
+                unknown_species(ld, at, a, context, p);
+            if (sb < 0 && strcmp(a, b) != 0)
+                unknown_species(ld, at, b, context, p);
+            continue;
+        }
+        char *end;
+        errno = 0;
+        double x = strtod(num, &end);
+        if (num[0] == '\0' || *end != '\0' || errno == ERANGE || !isfinite(x)) {
+            error_at(ld, at, "%s: the binding strength '%s' is not a finite number", context, num);
+            continue;
+        }
+        if (pair_line[sa][sb]) {
+            error_at(ld, at, "%s: the pair %s:%s is given twice (first at line %d)", context, a, b,
+                     pair_line[sa][sb]);
+            continue;
+        }
+        pair_line[sa][sb] = pair_line[sb][sa] = sr->table[j].line;
+        p->bind_table[sa][sb] = p->bind_table[sb][sa] = x;
+    }
+}
+
+/* convert sections -> p->conversion[]. */
+static void build_conversions(struct load *ld, const struct scan_result *sr, const bool *ok,
+                              ts_params *p)
+{
+    int n = 0;
+    for (size_t j = 0; j < sr->nsecs; j++) {
+        const struct section *s = &sr->secs[j];
+        if (s->kind != SEC_CONVERT)
+            continue;
+        if (n == TS_MAX_CONVERSIONS) {
+            error_line(ld, s->line, "too many convert sections: at most %d", TS_MAX_CONVERSIONS);
+            break;
+        }
+        static const int required[] = {S_FROM, S_TO, S_FRACTION, S_AT};
+        bool complete = true;
+        for (size_t r = 0; r < sizeof required / sizeof *required; r++) {
+            if (!s->vals[required[r]].set) {
+                error_line(ld, s->line,
+                           "convert section without %s (from, to, fraction and at_iteration are "
+                           "required)",
+                           SKEYS[required[r]].name);
+                complete = false;
+            } else if (!s->vals[required[r]].valid) {
+                complete = false;
+            }
+        }
+        int idx[2] = {-1, -1};
+        static const int ends[2] = {S_FROM, S_TO};
+        for (int k = 0; k < 2; k++) {
+            const struct keyval *kv = &s->vals[ends[k]];
+            if (!kv->set || !kv->valid)
+                continue;
+            idx[k] = species_index(p, kv->raw);
+            if (idx[k] < 0) {
+                char context[32];
+                snprintf(context, sizeof context, "convert %s", SKEYS[ends[k]].name);
+                unknown_species(ld, origin_of_key(ld, kv), kv->raw, context, p);
+                complete = false;
+            }
+        }
+        if (idx[0] >= 0 && idx[0] == idx[1]) {
+            error_line(ld, s->line, "convert section: from and to are the same species '%s'",
+                       p->species[idx[0]].name);
+            complete = false;
+        }
+        if (!complete)
+            continue;
+        ts_conversion *cv = &p->conversion[n++];
+        cv->from = idx[0];
+        cv->to = idx[1];
+        cv->fraction = s->vals[S_FRACTION].v.f;
+        cv->at_iteration = s->vals[S_AT].v.i;
+        if (ok[K_INITITER] && ok[K_ITERATIONS] && cv->at_iteration >= p->inititer + p->iterations)
+            note_at(ld, origin_of_key(ld, &s->vals[S_AT]),
+                    "convert at_iteration = %ld: the run has %ld iterations (inititer + "
+                    "iterations), so this conversion does not happen in it",
+                    cv->at_iteration, p->inititer + p->iterations);
+    }
+    p->nconversions = n;
+}
+
+/* ------------------------------------------------------------------------------------------------
  * Overrides
  * ---------------------------------------------------------------------------------------------- */
 
@@ -1355,11 +2255,6 @@ struct override {
     size_t keylen;
     bool matched;
 };
-
-static bool blank(char c)
-{
-    return c == ' ' || c == '\t';
-}
 
 /* Split "k=v,k=v" into items; invalid items are reported and dropped. */
 static size_t parse_overrides(struct load *ld, const char *s, struct override **out)
@@ -1405,10 +2300,29 @@ static size_t parse_overrides(struct load *ld, const char *s, struct override **
         memcpy(key, a, (size_t)(ke - a));
         key[ke - a] = '\0';
         int k = find_key(key);
+        if (k < 0 && find_section(key) >= 0) {
+            error_at(ld, cl,
+                     "tape option '%.*s': '%s' is a section; -c cannot add or change sections "
+                     "(edit the tape)",
+                     len, a, key);
+            continue;
+        }
+        if (k < 0 && find_skey(key, IN_SP | IN_CV) >= 0) {
+            error_at(ld, cl,
+                     "tape option '%.*s': '%s' is a key of %s sections; -c changes global keys "
+                     "only (edit the tape)",
+                     len, a, key, skey_sections(key));
+            continue;
+        }
         if (k < 0) {
             char ctx[96];
             snprintf(ctx, sizeof ctx, "tape option '%.*s'", len, a);
             unknown_key(ld, cl, key, ctx);
+            continue;
+        }
+        if (KEYS[k].type == VT_LIST) {
+            error_at(ld, cl, "tape option '%.*s': %s is a list; -c cannot set it (edit the tape)",
+                     len, a, key);
             continue;
         }
         if (vs == b) {
@@ -1461,10 +2375,21 @@ static char *apply_overrides(struct load *ld, const char *text, struct override 
     if (!inside)
         return NULL;
     /* which lines start inside a block comment or a string: those never match */
+    /* and lines that start inside a section or a list: -c sets global keys only */
     struct lexer lx = {.s = text, .line = 1, .inside = inside, .ninside = nlines};
     struct token t;
+    int depth = 0, last = 1;
     do {
         lex_raw(&lx, &t);
+        for (int l = last + 1; l <= t.line && l <= nlines; l++)
+            if (depth > 0)
+                inside[l] = 1;
+        if (t.line > last)
+            last = t.line;
+        if (t.kind == TK_LBRACE)
+            depth++;
+        else if (t.kind == TK_RBRACE && depth > 0)
+            depth--;
         tok_free(&t);
     } while (t.kind != TK_EOF);
 
@@ -1542,9 +2467,6 @@ static int load(const char *name, const char *text, const char *path, const char
     size_t nov = 0;
     unsigned char *cmdline_line = NULL;
     char *effective = NULL;
-    union value lc[NKEYS];
-    bool lc_set[NKEYS] = {0};
-    char *lc_str[NKEYS] = {0};
     bool ok[NKEYS];
     int rc = TS_TAPE_BAD_INPUT;
 
@@ -1573,7 +2495,7 @@ static int load(const char *name, const char *text, const char *path, const char
 
     /* 4: libconfuse */
     ld.lc_report = scan_clean;
-    int lrc = lc_parse(&ld, path, effective, lc, lc_set, lc_str);
+    int lrc = lc_parse(&ld, path, effective, sr, scan_clean);
     if (lrc == -2) {
         ld.oom = true;
         goto done;
@@ -1585,21 +2507,6 @@ static int load(const char *name, const char *text, const char *path, const char
     }
     if (lrc == 1 && scan_clean && ld.lc_errors == 0)
         error_at(&ld, (struct origin){0, false}, "libconfuse could not parse the tape");
-    if (lrc == 0 && scan_clean) {
-        /* libconfuse's values are the ones used; the scanner must agree with it */
-        for (int k = 0; k < NKEYS; k++) {
-            struct keyval *kv = &sr->vals[k];
-            if (kv->set != lc_set[k] || (kv->set && !same_value(KEYS[k].type, &kv->v, &lc[k]))) {
-                error_at(&ld, origin_of_key(&ld, kv),
-                         "internal error: the tape scanner and libconfuse disagree on %s "
-                         "(please report this tape)",
-                         KEYS[k].name);
-                continue;
-            }
-            if (kv->set && KEYS[k].type != VT_STR)
-                kv->v = lc[k];
-        }
-    }
 
     /* 5: notes, range checks, cross-key checks */
     if (sr->nlegacy > 0) {
@@ -1634,7 +2541,35 @@ static int load(const char *name, const char *text, const char *path, const char
         }
         store(&t->p, k, &kv->v);
     }
-    check_cross(&ld, sr->vals, ok, &t->p);
+    bool have_species = false;
+    for (size_t j = 0; j < sr->nsecs; j++) {
+        struct section *sec = &sr->secs[j];
+        have_species |= sec->kind == SEC_SPECIES;
+        for (int k = 0; k < NSKEYS; k++) {
+            struct keyval *kv = &sec->vals[k];
+            if (kv->set && kv->valid) {
+                int before = ld.nerrors;
+                check_spec(&ld, &SKEYS[k], -1, kv);
+                kv->valid = ld.nerrors == before;
+            }
+        }
+    }
+    check_cross(&ld, sr->vals, ok, &t->p, have_species);
+
+    /* 6: species, binding, conversions; then the core's own check of the species table */
+    int sp_line[TS_MAX_SPECIES];
+    build_species(&ld, sr, ok, &t->p, sp_line);
+    build_binding(&ld, sr, ok, &t->p);
+    build_conversions(&ld, sr, ok, &t->p);
+    if (ld.nerrors == 0) {
+        int which = -1;
+        const char *problem = ts_params_check_species(&t->p, &which);
+        bool sp = which >= 0 && which < TS_MAX_SPECIES;
+        if (problem)
+            error_at(&ld, origin_of_line(&ld, sp ? sp_line[which] : 0), "%s%s%s%s",
+                     sp ? "species '" : "", sp ? t->p.species[which].name : "", sp ? "': " : "",
+                     problem);
+    }
     if (ld.oom)
         goto done;
 
@@ -1654,12 +2589,7 @@ done:
         rc = TS_TAPE_IO_ERROR;
     }
     flush_diags(&ld, err);
-    if (sr)
-        for (int k = 0; k < NKEYS; k++)
-            free(sr->vals[k].raw);
-    free(sr);
-    for (int k = 0; k < NKEYS; k++)
-        free(lc_str[k]);
+    scan_result_free(sr);
     for (size_t j = 0; j < nov; j++)
         free(ov[j].item);
     free(ov);

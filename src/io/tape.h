@@ -10,8 +10,10 @@
 #include <stdio.h>
 
 typedef struct ts_tape {
-    ts_params p; /* parsed and range-checked values (ts_params_defaults() for keys not given);
-                    p.nspecies is left 0: the core derives the species from the legacy keys */
+    ts_params p; /* parsed and range-checked values (ts_params_defaults() for keys not given).
+                    The species table is always filled (p.nspecies >= 1): from the species
+                    sections, or from the legacy keys as ts_params_legacy_species does; likewise
+                    the binding table and the conversions (docs/tape.md) */
     char *text;  /* effective tape text: the file text with the -c overrides applied as the reference
                     does (reference-model.md §9.3): every uncommented line `key...` of an overridden key
                     is replaced by `key=value`; overrides that matched no line are appended, each after

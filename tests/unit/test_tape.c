@@ -146,7 +146,17 @@ static void test_reference_tape(void)
     CHECK(p->seed == 0); /* absent: default */
     CHECK(p->spherical_harmonics_coefficients == 0);
     CHECK(p->nxmax == 100 && p->nymax == 100 && p->nzmax == 100);
-    CHECK(p->nspecies == 0); /* species are derived by the core */
+    /* the legacy keys give species 0 (membrane) and 1 (cmc), as ts_params_legacy_species does */
+    CHECK(p->nspecies == 2);
+    ts_params legacy = *p;
+    ts_params_legacy_species(&legacy);
+    CHECK(memcmp(&legacy, p, sizeof legacy) == 0);
+    CHECK(strcmp(p->species[1].name, "cmc") == 0 && p->species[1].type == TS_TYPE_CMC);
+    CHECK(p->species_count[1] == 50 && p->species_count[0] == 0);
+    CHECK_NEAR(p->species[1].c0, 0.5, 0, 0);
+    CHECK_NEAR(p->species[1].kappa, 28.5, 0, 0);
+    CHECK_NEAR(p->species[1].vicsek_radius, 4.0, 0, 0);
+    CHECK(p->nconversions == 0);
     /* the text is the file, byte for byte, and the path is kept */
     char *file = read_all(path);
     CHECK(file && r.t.text && strcmp(file, r.t.text) == 0);
@@ -179,6 +189,7 @@ static void test_defaults(void)
 {
     ts_params d;
     ts_params_defaults(&d);
+    ts_params_legacy_species(&d); /* the tape reader always fills the species table */
 
     struct run r = run_text("empty", "", NULL);
     CHECK_MSG(r.rc == 0 && r.err[0] == '\0', "rc %d: %s", r.rc, r.err);
@@ -191,6 +202,7 @@ static void test_defaults(void)
     CHECK_MSG(r.rc == 0 && r.err[0] == '\0', "rc %d: %s", r.rc, r.err);
     d.nshell = 5;
     CHECK(memcmp(&r.t.p, &d, sizeof d) == 0);
+    CHECK(r.t.p.nspecies == 2 && r.t.p.species_count[1] == 50);
     CHECK(r.t.p.adhesion_model == TS_ADH_NONE); /* not the reference's code default 1 */
     CHECK_NEAR(r.t.p.w, 1.5, 0, 0);
     CHECK_NEAR(r.t.p.f, 0.7, 0, 0);
@@ -247,7 +259,8 @@ static void test_all_keys(void)
         snprintf(pat, sizeof pat, "\n%s = ", keys[n]);
         CHECK_MSG(strstr(text, pat) != NULL, "%s not in all_keys.tape", keys[n]);
     }
-    CHECK(n == 58); /* §10.2 (53), the adhesion_cutoff alias and the 4 legacy keys */
+    CHECK(n == 60); /* §10.2 (53), the adhesion_cutoff alias, the 4 legacy keys, binding and
+                       binding_table */
     /* every key of reference-model.md §10.2 */
     static const char *const ref[] = {
         "nshell", "dmax", "dmin_interspecies", "xk0", "xk2", "stepsize", "pswitch", "pressure",
@@ -287,7 +300,12 @@ static void test_all_keys(void)
     CHECK_NEAR(p->c0, -0.25, 0, 0);
     CHECK_NEAR(p->w, 2.5, 0, 0);
     CHECK_NEAR(p->f, 0.4, 0, 0);
-    CHECK(p->bond_model == 1);
+    CHECK(p->bond_model == TS_BOND_TABLE);
+    CHECK(p->nspecies == 2);
+    CHECK_NEAR(p->bind_table[1][1], 2.5, 0, 0);
+    CHECK_NEAR(p->bind_table[0][1], 0.5, 0, 0);
+    CHECK_NEAR(p->bind_table[1][0], 0.5, 0, 0);
+    CHECK_NEAR(p->bind_table[0][0], 0.0, 0, 0);
     CHECK(p->curvature_model == 2);
     CHECK(p->force_model == TS_FORCE_VICSEK_INVERSE);
     CHECK_NEAR(p->vicsek_strength, 0.5, 0, 0);
@@ -609,6 +627,266 @@ static void test_unreadable(void)
     CHECK(t.text == NULL);
 }
 
+static void test_species_tape(void)
+{
+    const char *path = TAPES "/good/two_species.tape";
+    struct run r = run_file(path, NULL);
+    CHECK_MSG(r.rc == 0 && r.err[0] == '\0', "rc %d: %s", r.rc, r.err);
+    const ts_params *p = &r.t.p;
+    CHECK(p->nspecies == 3);
+    /* species 0: the bare membrane, with the tape's xk0 and adhesion_strength */
+    const ts_species *m = &p->species[0];
+    CHECK(strcmp(m->name, "membrane") == 0 && m->type == TS_TYPE_BARE);
+    CHECK_NEAR(m->kappa, 28.5, 0, 0);
+    CHECK_NEAR(m->kappa2, 0, 0, 0);
+    CHECK_NEAR(m->adhesion, 0.75, 0, 0);
+    CHECK(m->c0 == 0 && m->w == 0 && m->f == 0);
+    /* species 1 in order of appearance; unset keys default to the tape's global values */
+    const ts_species *a = &p->species[1];
+    CHECK(strcmp(a->name, "convex") == 0 && a->type == TS_TYPE_CMC);
+    CHECK_NEAR(a->c0, 0.8, 0, 0);
+    CHECK_NEAR(a->w, 2, 0, 0);
+    CHECK_NEAR(a->f, 0.5, 0, 0);
+    CHECK_NEAR(a->kappa, 28.5, 0, 0);
+    CHECK_NEAR(a->kappa2, -0.5, 0, 0);
+    CHECK_NEAR(a->adhesion, 0.75, 0, 0);
+    CHECK(a->force_model == TS_FORCE_PROPORTIONAL);
+    CHECK_NEAR(a->vicsek_strength, 0.25, 0, 0);
+    CHECK_NEAR(a->vicsek_radius, 6, 0, 0);
+    CHECK(a->inhibitor == TS_INHIBITOR_BY_C0);
+    const ts_species *b = &p->species[2];
+    CHECK(strcmp(b->name, "concave") == 0 && b->type == 45);
+    CHECK_NEAR(b->c0, -0.5, 0, 0);
+    CHECK_NEAR(b->w, 2.5, 0, 0);
+    CHECK_NEAR(b->f, 0, 0, 0);
+    CHECK_NEAR(b->kappa, 30, 0, 0);
+    CHECK_NEAR(b->adhesion, 0, 0, 0);
+    CHECK(b->force_model == TS_FORCE_NORMAL);
+    CHECK(b->inhibitor == TS_INHIBITOR_YES);
+    /* counts: fraction 0.25 of N = 82 is 20.5, rounded to 21; species 0 is "the rest" */
+    CHECK(p->species_count[0] == 0);
+    CHECK_MSG(p->species_count[1] == 21, "%d", p->species_count[1]);
+    CHECK(p->species_count[2] == 10);
+    CHECK(p->ncmc == 31);
+    /* binding table: symmetric, unlisted pairs 0 */
+    CHECK(p->bond_model == TS_BOND_TABLE);
+    CHECK_NEAR(p->bind_table[1][2], 0.5, 0, 0);
+    CHECK_NEAR(p->bind_table[2][1], 0.5, 0, 0);
+    CHECK_NEAR(p->bind_table[1][1], 1.5, 0, 0);
+    CHECK_NEAR(p->bind_table[2][0], 0.25, 0, 0);
+    CHECK_NEAR(p->bind_table[0][2], 0.25, 0, 0);
+    CHECK_NEAR(p->bind_table[2][2], 0, 0, 0);
+    CHECK_NEAR(p->bind_table[0][0], 0, 0, 0);
+    CHECK_NEAR(p->bind_table[0][1], 0, 0, 0);
+    for (int i = 0; i < TS_MAX_SPECIES; i++)
+        for (int j = 0; j < TS_MAX_SPECIES; j++)
+            CHECK(p->bind_table[i][j] == p->bind_table[j][i]);
+    /* the conversion */
+    CHECK(p->nconversions == 1);
+    CHECK(p->conversion[0].from == 1 && p->conversion[0].to == 2);
+    CHECK_NEAR(p->conversion[0].fraction, 0.5, 0, 0);
+    CHECK(p->conversion[0].at_iteration == 3);
+    /* the core accepts the table */
+    CHECK(ts_params_check_species(p, NULL) == NULL);
+    run_free(&r);
+
+    /* global overrides keep working: nshell rescales the fraction (N = 127: 31.75 -> 32), xk0
+     * changes the membrane and the species without their own xk0; lines inside sections are never
+     * replaced (the concave xk0 line stays) */
+    r = run_file(path, "nshell=5,xk0=20");
+    CHECK_MSG(r.rc == 0 && r.err[0] == '\0', "rc %d: %s", r.rc, r.err);
+    p = &r.t.p;
+    CHECK(p->species_count[1] == 32 && p->species_count[2] == 10);
+    CHECK_NEAR(p->species[0].kappa, 20, 0, 0);
+    CHECK_NEAR(p->species[1].kappa, 20, 0, 0);
+    CHECK_NEAR(p->species[2].kappa, 30, 0, 0);
+    CHECK(r.t.text && strstr(r.t.text, "\n    xk0 = 30\n") && strstr(r.t.text, "\nxk0=20\n") &&
+          !strstr(r.t.text, "#--tape-options added"));
+    run_free(&r);
+
+    /* a global key that only appears inside a section is appended, not put into the section */
+    r = run_file(path, "w=3");
+    CHECK(r.rc == 2);
+    CHECK_MSG(strstr(r.err, "<command-line>: error: w set on the command line while species "
+                            "sections define the CMC (line 16)") != NULL,
+              "%s", r.err);
+    run_free(&r);
+}
+
+static void test_species_counts(void)
+{
+    /* fraction rounds to nearest: N = 5*10^2+2 = 502; 0.1 -> 50.2 -> 50; 0.301 -> 151.1 -> 151;
+     * exactly N in total is allowed; count 0 is allowed */
+    const char *tape = "nshell = 10\n"
+                       "species a {\n fraction = 0.1\n c0 = 1\n w = 1\n F = 1\n}\n"
+                       "species b {\n fraction = 0.301\n c0 = -1\n w = 1\n F = 0\n}\n"
+                       "species c {\n count = 301\n c0 = 0\n w = 0\n F = 0\n}\n"
+                       "species d {\n count = 0\n c0 = 0\n w = 0\n F = 0\n}\n";
+    struct run r = run_text("t", tape, NULL);
+    CHECK_MSG(r.rc == 0, "%s", r.err);
+    CHECK(r.t.p.nspecies == 5);
+    CHECK(r.t.p.species_count[1] == 50 && r.t.p.species_count[2] == 151);
+    CHECK(r.t.p.species_count[3] == 301 && r.t.p.species_count[4] == 0);
+    CHECK(r.t.p.ncmc == 502);
+    /* no default c0/w/F from the legacy keys, and the default ncmc 50 is not checked against N */
+    run_free(&r);
+    r = run_text("t", "nshell = 1\nspecies a {\n fraction = 1\n c0 = 1\n w = 1\n F = 1\n}\n", NULL);
+    CHECK_MSG(r.rc == 0 && r.t.p.species_count[1] == 7, "%s", r.err);
+    run_free(&r);
+    /* one more vertex overlaps */
+    r = run_text("t", "nshell = 1\nspecies a {\n fraction = 1\n c0 = 1\n w = 1\n F = 1\n}\n"
+                      "species b {\n count = 1\n c0 = 1\n w = 1\n F = 1\n}\n",
+                 NULL);
+    CHECK_MSG(r.rc == 2 && strstr(r.err, "t:8: error: species 'b' (1 vertices): the species counts "
+                                         "add up to 8, more than the N = 5*nshell^2+2 = 7 "
+                                         "vertices (nshell = 1): overlapping counts"),
+              "%s", r.err);
+    run_free(&r);
+    /* the same tape fits with -c nshell=2 */
+    r = run_text("t", "nshell = 1\nspecies a {\n fraction = 0.5\n c0 = 1\n w = 1\n F = 1\n}\n"
+                      "species b {\n count = 10\n c0 = 1\n w = 1\n F = 1\n}\n",
+                 "nshell=2");
+    CHECK_MSG(r.rc == 0 && r.t.p.species_count[1] == 11 && r.t.p.species_count[2] == 10, "%s",
+              r.err);
+    run_free(&r);
+}
+
+static void test_binding_modes(void)
+{
+    static const struct {
+        const char *tape;
+        int model;
+    } cases[] = {
+        {"binding = universal\n", TS_BOND_UNIVERSAL},
+        {"binding = type\n", TS_BOND_EXCLUSIVE_TYPE},
+        {"binding = exclusive\n", TS_BOND_EXCLUSIVE_SPECIES},
+        {"binding = table\n", TS_BOND_TABLE},
+        {"bond_model = 2\n", TS_BOND_EXCLUSIVE_SPECIES},
+        {"bond_model = 3\nbinding = \"table\"\n", TS_BOND_TABLE}, /* consistent: fine */
+        {"bond_model = 1\nbinding = type\n", TS_BOND_EXCLUSIVE_TYPE},
+        {"", TS_BOND_UNIVERSAL},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof *cases; i++) {
+        struct run r = run_text("t", cases[i].tape, NULL);
+        CHECK_MSG(r.rc == 0 && r.t.p.bond_model == cases[i].model, "[%s] rc %d model %d: %s",
+                  cases[i].tape, r.rc, r.t.p.bond_model, r.err);
+        run_free(&r);
+    }
+    /* an empty table in table mode is legal, and said */
+    struct run r = run_text("t", "binding = table\n", NULL);
+    CHECK_MSG(strstr(r.err, "t:1: note: the bond model is the table (binding = table) but "
+                            "binding_table has no entry: no two vertices bind"),
+              "%s", r.err);
+    run_free(&r);
+    /* the legacy species are named membrane and cmc; one string is a list of one; -c binding */
+    r = run_text("t", "binding_table = 'cmc:cmc=1.25'\n", "binding=table");
+    CHECK_MSG(r.rc == 0 && r.t.p.bond_model == TS_BOND_TABLE, "%s", r.err);
+    CHECK_NEAR(r.t.p.bind_table[1][1], 1.25, 0, 0);
+    CHECK_NEAR(r.t.p.bind_table[0][1], 0, 0, 0);
+    run_free(&r);
+    /* the last assignment of binding_table wins */
+    r = run_text("t", "binding = table\nbinding_table = {\"cmc:cmc=1\"}\n"
+                      "binding_table = {\"membrane:cmc=2\"}\n",
+                 NULL);
+    CHECK(r.rc == 0);
+    CHECK_NEAR(r.t.p.bind_table[1][1], 0, 0, 0);
+    CHECK_NEAR(r.t.p.bind_table[1][0], 2, 0, 0);
+    run_free(&r);
+    /* a conflicting -c bond_model is cited on the command line */
+    r = run_text("t", "binding = exclusive\n", "bond_model=0");
+    CHECK_MSG(r.rc == 2 && strstr(r.err, "t:1: error: binding = exclusive (bond_model 2) disagrees "
+                                         "with bond_model = 0 set on the command line"),
+              "%s", r.err);
+    run_free(&r);
+}
+
+static void test_conversions(void)
+{
+    /* conversions on a legacy tape use the names membrane and cmc; the order is kept */
+    const char *tape = "iterations = 10\n"
+                       "convert {\n from = cmc\n to = membrane\n fraction = 1\n"
+                       " at_iteration = 0\n}\n"
+                       "convert {\n from = membrane\n to = cmc\n fraction = 0.01\n"
+                       " at_iteration = 9\n}\n";
+    struct run r = run_text("t", tape, NULL);
+    CHECK_MSG(r.rc == 0 && r.err[0] == '\0', "%s", r.err);
+    CHECK(r.t.p.nconversions == 2);
+    CHECK(r.t.p.conversion[0].from == 1 && r.t.p.conversion[0].to == 0);
+    CHECK(r.t.p.conversion[0].at_iteration == 0);
+    CHECK_NEAR(r.t.p.conversion[0].fraction, 1, 0, 0);
+    CHECK(r.t.p.conversion[1].from == 0 && r.t.p.conversion[1].to == 1);
+    CHECK(r.t.p.conversion[1].at_iteration == 9);
+    run_free(&r);
+    /* the run control may come from -c: the note uses the effective values */
+    r = run_text("t", tape, "iterations=5,inititer=2");
+    CHECK_MSG(r.rc == 0 && strstr(r.err, "t:12: note: convert at_iteration = 9: the run has 7 "
+                                         "iterations"),
+              "%s", r.err);
+    run_free(&r);
+}
+
+/* Random tapes with sections and lists, built from pieces libconfuse accepts or refuses: the
+ * scanner must never accept what libconfuse refuses or reads differently. */
+static void test_sections_agree_with_libconfuse(void)
+{
+    static const char *const titles[] = {"a", "b", "\"c\"", "'a'", "", "{", "x y", "membrane"};
+    static const char *const skeys[] = {"count", "fraction", "c0", "w", "F", "xk0", "type",
+                                        "inhibitor", "from", "to", "at_iteration", "\"c0\"",
+                                        "nshell", "bogus"};
+    static const char *const vals[] = {"1",    "0",     "0.5",   "\"2\"", "auto", "yes", "a",
+                                       "'b'",  "16",    "1e3",   "-1",    "3;",   "{1}", "",
+                                       "0x10", "\"a\"", "no",    "1.5",   "}",    "nan"};
+    static const char *const seps[] = {" ", "\n", " # c\n", " /* c */ ", ",", "\t", ";"};
+    static const char *const items[] = {"\"a:b=1\"", "\"a:a=0.5\"", "'b:membrane=2'", "x",
+                                        "\"a:b\"",   "",           "\"a:c=1\""};
+    uint64_t s = 7;
+#define PICK(a)                                                                                    \
+    a[(s = s * 6364136223846793005u + 1442695040888963407u, (s >> 33) % (sizeof a / sizeof *a))]
+    int accepted = 0, disagreements = 0;
+    for (int it = 0; it < 3000; it++) {
+        char buf[4096] = "nshell = 4\n";
+        int nsec = 1 + (int)((s >> 41) % 3);
+        for (int j = 0; j < nsec; j++) {
+            int kind = (int)((s >> 20) % 4);
+            (void)PICK(seps);
+            if (kind == 3) {
+                strcat(buf, "binding_table = {");
+                int n = (int)((s >> 37) % 4);
+                for (int k = 0; k < n; k++) {
+                    strcat(buf, PICK(items));
+                    strcat(buf, k + 1 < n ? PICK(seps) : "");
+                }
+                strcat(buf, "}\nbinding = table\n");
+                continue;
+            }
+            strcat(buf, kind == 2 ? "convert " : "species ");
+            if (kind != 2) {
+                strcat(buf, PICK(titles));
+                strcat(buf, " ");
+            }
+            strcat(buf, "{\n");
+            int m = (int)((s >> 35) % 7);
+            for (int k = 0; k < m; k++) {
+                strcat(buf, PICK(skeys));
+                strcat(buf, " = ");
+                strcat(buf, PICK(vals));
+                strcat(buf, PICK(seps));
+            }
+            if ((s >> 50) % 8 != 0)
+                strcat(buf, "}\n");
+        }
+        struct run r = run_text("gen", buf, NULL);
+        accepted += r.rc == 0;
+        bool bad = strstr(r.err, "internal error") || strstr(r.err, "libconfuse");
+        if (bad && disagreements++ < 5)
+            CHECK_MSG(false, "tape [%s]:\n%s", buf, r.err);
+        run_free(&r);
+    }
+#undef PICK
+    CHECK(disagreements == 0);
+    CHECK_MSG(accepted > 20, "only %d generated tapes accepted", accepted);
+}
+
 /* Tapes built from libconfuse-valid pieces: whenever our scanner accepts one, libconfuse must
  * accept it with the same values (else load() reports an "internal error"), and libconfuse must
  * never find an error the scanner missed (reported as "libconfuse: ..."). */
@@ -651,4 +929,6 @@ static void test_scanner_agrees_with_libconfuse(void)
 
 TEST_MAIN("tape", test_reference_tape, test_field_tape, test_defaults, test_syntax_variants,
           test_all_keys, test_bad_tapes, test_messages_carry_name, test_notes, test_overrides_apply,
-          test_overrides_bad, test_unreadable, test_scanner_agrees_with_libconfuse)
+          test_overrides_bad, test_unreadable, test_scanner_agrees_with_libconfuse,
+          test_species_tape, test_species_counts, test_binding_modes, test_conversions,
+          test_sections_agree_with_libconfuse)

@@ -17,7 +17,9 @@ number_of_vertices_with_c0 = 100
 c0 = -0.25
 w = 2.5
 F = 0.4
-bond_model = 1
+bond_model = 3
+binding = table
+binding_table = {"cmc:cmc=2.5", "membrane:cmc=0.5"}
 curvature_model = 2
 force_model = 17
 vicsek_strength = 0.5
