@@ -1,11 +1,11 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later
- * geometry: per-triangle cache (normal, area, volume, corner cotangents) and the vertex curvature
- * scheme. The cotangent scheme (reference-model.md §3.1) is written as a sum over the star's
+ * geometry: per-triangle cache (normal, area, volume, corner cotangents, corner rows) and the vertex
+ * curvature scheme. The cotangent scheme (reference-model.md §3.1) is written as a sum over the star's
  * triangles: triangle (i, a, b) adds cot(b)/2 (x_a - x_i) + cot(a)/2 (x_b - x_i) to the curvature
  * vector and (cot(b) |x_a - x_i|^2 + cot(a) |x_b - x_i|^2)/8 to the circumcentric dual area, which is
- * the reference's per-edge sum regrouped. Corner cotangents come from the cached cross product.
- * Each triangle's contribution is also kept per star slot (v->cstar), so that a vertex move re-sums a
- * neighbour's star without recomputing the triangles it did not change (docs/performance.md). */
+ * the reference's per-edge sum regrouped. Each triangle caches these contributions for its three
+ * corners (v->tcorner), so a vertex's curvature is a sum over its star in ring order, and a vertex move
+ * recomputes only the triangles it changes (docs/performance.md). */
 #include "geometry.h"
 
 #include <string.h>
@@ -15,7 +15,7 @@ void ts_geom_triangle(ts_vesicle *v, int32_t t)
     const int32_t *T = v->m.tri[t];
     ts_tri_geom g;
     const bool angles = ts_geom_needs_angles(v);
-    ts_geom_tri_compute(v->m.x[T[0]], v->m.x[T[1]], v->m.x[T[2]], angles, &g);
+    ts_geom_tri_compute(v->m.x[T[0]], v->m.x[T[1]], v->m.x[T[2]], angles, &g, v->tcorner[t]);
     memcpy(v->tnormal[t], g.normal, sizeof g.normal);
     v->tarea[t] = g.area;
     v->tvol[t] = g.vol;
@@ -23,23 +23,27 @@ void ts_geom_triangle(ts_vesicle *v, int32_t t)
     if (angles) memcpy(v->tangle[t], g.angle, sizeof g.angle);
 }
 
-/* Cotangent scheme with the circumcentric dual area (REF §3.1). */
+/* Cotangent scheme with the circumcentric dual area (REF §3.1): the star sums in ring order. */
 static void vertex_cotan(ts_vesicle *v, int32_t i)
 {
     const ts_mesh *m = &v->m;
     const int nn = m->nn[i];
-    const int32_t *ring = m->ring[i], *star = m->star[i];
-    const double *xi = m->x[i];
+    const int32_t *star = m->star[i];
     const bool angles_on = ts_geom_needs_angles(v);
-    double (*cs)[TS_SLOT_LANES] = v->cstar[i];
-    double acc[TS_SLOT_LANES] = {0, 0, 0, 0, 0, 0, 0, 0};
+    uint8_t *sc = v->scorner[i];
+    ts_star_acc acc;
+    ts_star_acc_init(&acc);
+    double angles = 0;
     for (int j = 0; j < nn; j++) {
         const int32_t t = star[j];
-        ts_geom_slot(xi, m->x[ring[j]], m->x[ring[j + 1 < nn ? j + 1 : 0]], v->tcot[t], v->tnormal[t],
-                     angles_on ? v->tangle[t] : NULL, ts_geom_corner_of(m->tri[t], i), cs[j]);
-        ts_geom_slot_add(acc, cs[j]);
+        const int c = ts_geom_corner_of(m->tri[t], i);
+        sc[j] = (uint8_t)c;
+        ts_star_acc_add(&acc, v->tcorner[t][c], v->tnormal[t]);
+        if (angles_on) angles += v->tangle[t][c];
     }
-    ts_geom_vertex_finish(v, i, acc);
+    double h[3], area, ns[3];
+    ts_star_acc_get(&acc, h, &area, ns);
+    ts_geom_vertex_finish(v, i, h, area, ns, angles);
 }
 
 void ts_geom_vertex(ts_vesicle *v, int32_t i)

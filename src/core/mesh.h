@@ -6,6 +6,9 @@
 #define TS_CORE_MESH_H
 
 #include <stdint.h>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 /* Valence ceiling: a flip that would give a vertex more neighbours is rejected, so rows are fixed-size.
  * The floor is 4 (reference-model.md §6.2, step 10). */
@@ -41,14 +44,33 @@ int ts_mesh_bipyramid(ts_mesh *m, int nshell);
  * otherwise rebuilt. 0 on success, -1 if the triangles do not form a closed oriented manifold. */
 int ts_mesh_topology_from_triangles(ts_mesh *m);
 
-/* Position of u in the ring of v, or -1. Inline: the bond flip calls it several times per attempt. */
+/* Position of u in the ring of v, or -1. Inline and branch-free: the moves call it several times per
+ * attempt with an unpredictable answer, and a mispredicted early exit costs more than comparing the
+ * whole fixed-size row (entries past nn[v] are masked off). */
 static inline int ts_mesh_ring_index(const ts_mesh *m, int32_t v, int32_t u)
 {
     const int32_t *r = m->ring[v];
-    const int n = m->nn[v];
-    for (int j = 0; j < n; j++)
-        if (r[j] == u) return j;
-    return -1;
+    unsigned mask;
+#if defined(__SSE2__) && TS_MAX_VALENCE == 10
+    /* entries 0-3, 4-7 and 6-9 (overlapping, all inside the row) */
+    const __m128i key = _mm_set1_epi32(u);
+    const unsigned m0 = (unsigned)_mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(_mm_loadu_si128((const __m128i *)r), key)));
+    const unsigned m1 = (unsigned)_mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(_mm_loadu_si128((const __m128i *)(r + 4)), key)));
+    const unsigned m2 = (unsigned)_mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(_mm_loadu_si128((const __m128i *)(r + 6)), key)));
+    mask = m0 | m1 << 4 | m2 << 6;
+#else
+    mask = 0;
+    for (int j = 0; j < TS_MAX_VALENCE; j++) mask |= (unsigned)(r[j] == u) << j;
+#endif
+    mask &= (1u << m->nn[v]) - 1u;
+    if (!mask) return -1;
+#if defined(__GNUC__) || defined(__clang__)
+    return __builtin_ctz(mask);
+#else
+    int j = 0;
+    while (!(mask & 1u)) mask >>= 1, j++;
+    return j;
+#endif
 }
 
 /* Validator: Euler characteristic 2, ring cyclic order consistent with the triangles, valence within

@@ -3,14 +3,14 @@
  * cheap; no move allocates.
  *
  * The vertex move (cotangent scheme) evaluates the trial state without touching the triangle caches:
- * the nn star triangles are computed into stack buffers, vertex i's star sum uses them, and each ring
- * neighbour re-sums its star from the cached per-slot contributions (v->cstar) except for the two
- * slots it shares with i. Only the per-vertex caches of i and its ring are written in place (the force
- * direction reads the trial normals from v->normal); they are backed up and restored on rejection, and
- * the triangle buffers are committed on acceptance. Every floating-point expression and summation
- * order is that of a full recomputation (geometry.h), so the result has the same bits as the
- * reference implementation kept below (v->reference_moves), which backs up, recomputes in place and
- * restores. docs/performance.md has the measurements. */
+ * the nn star triangles, with their corner rows, are computed into stack buffers; vertex i sums them,
+ * and each ring neighbour re-sums its star from the cached corner rows (v->tcorner) with its two
+ * slots shared with i taken from the buffers. Only the per-vertex caches of i and its ring are written
+ * in place (the force direction reads the trial normals from v->normal); they are backed up and
+ * restored on rejection, and the triangle buffers are committed on acceptance. Every floating-point
+ * expression and summation order is that of a full recomputation (geometry.h), so the trajectory has
+ * the same bits as the reference implementation kept below (v->reference_moves), which recomputes in
+ * place and restores. docs/performance.md has the measurements. */
 #include "moves.h"
 
 #include <math.h>
@@ -20,48 +20,25 @@
 #include "geometry.h"
 #include "rng.h"
 
-typedef struct tri_backup {
-    double normal[3], area, vol, cot[3], angle[3], stretch;
-} tri_backup;
-
 typedef struct vtx_backup {
     double area, curv, gauss, normal[3], ebend;
 } vtx_backup;
 
-static inline void save_tri(const ts_vesicle *v, int32_t t, tri_backup *b)
-{
-    memcpy(b->normal, v->tnormal[t], sizeof b->normal);
-    b->area = v->tarea[t];
-    b->vol = v->tvol[t];
-    memcpy(b->cot, v->tcot[t], sizeof b->cot);
-    memcpy(b->angle, v->tangle[t], sizeof b->angle);
-    b->stretch = v->estretch[t];
-}
-
-static inline void load_tri(ts_vesicle *v, int32_t t, const tri_backup *b)
-{
-    memcpy(v->tnormal[t], b->normal, sizeof b->normal);
-    v->tarea[t] = b->area;
-    v->tvol[t] = b->vol;
-    memcpy(v->tcot[t], b->cot, sizeof b->cot);
-    memcpy(v->tangle[t], b->angle, sizeof b->angle);
-    v->estretch[t] = b->stretch;
-}
-
-static inline void save_vtx(const ts_vesicle *v, int32_t i, vtx_backup *b)
+/* gauss is only written with a curvature model that uses angles */
+static inline void save_vtx(const ts_vesicle *v, int32_t i, bool angles_on, vtx_backup *b)
 {
     b->area = v->area[i];
     b->curv = v->curv[i];
-    b->gauss = v->gauss[i];
+    if (angles_on) b->gauss = v->gauss[i];
     memcpy(b->normal, v->normal[i], sizeof b->normal);
     b->ebend = v->ebend[i];
 }
 
-static inline void load_vtx(ts_vesicle *v, int32_t i, const vtx_backup *b)
+static inline void load_vtx(ts_vesicle *v, int32_t i, bool angles_on, const vtx_backup *b)
 {
     v->area[i] = b->area;
     v->curv[i] = b->curv;
-    v->gauss[i] = b->gauss;
+    if (angles_on) v->gauss[i] = b->gauss;
     memcpy(v->normal[i], b->normal, sizeof b->normal);
     v->ebend[i] = b->ebend;
 }
@@ -135,9 +112,17 @@ static inline ts_move_result vertex_energy_rest(const ts_vesicle *v, int32_t i, 
     return TS_MOVE_ACCEPTED;
 }
 
-/* Bookkeeping of an accepted vertex move that both implementations share. */
+/* Bookkeeping of an accepted vertex move that both implementations share, including the flip length
+ * tests that depend on x_i: those of the edges opposite i in its star triangles. */
 static inline void vertex_accept(ts_vesicle *v, int32_t i, double dV, double dA, const vertex_extra *ex)
 {
+    const int nn = v->m.nn[i];
+    const int32_t *star = v->m.star[i];
+    const uint8_t *sc = v->scorner[i];
+    for (int j = 0; j < nn; j++) {
+        const int32_t e = v->tbond[star[j]][sc[j]];
+        if (e >= 0) v->bflip[e] = ts_vesicle_bond_flip_status(v, e);
+    }
     ts_spatial_update(&v->grid, (const double (*)[3])v->m.x, i);
     v->volume += dV;
     v->total_area += dA;
@@ -149,32 +134,49 @@ static inline void vertex_accept(ts_vesicle *v, int32_t i, double dV, double dA,
     }
 }
 
+/* Metropolis and the outcome of a vertex move whose trial state is in place. */
+static inline ts_move_result vertex_decide(ts_vesicle *v, int32_t i, const double dx[3], const double xn[3],
+                                           double dV, double dA, double dS, double dE, ts_rng *rng,
+                                           double u_fixed, ts_move_info *info, vertex_extra *ex)
+{
+    ts_move_result r = vertex_energy_rest(v, i, dx, xn, dV, dA, dS, &dE, ex);
+    if (r != TS_MOVE_ACCEPTED) return r;
+    if (info) {
+        info->dE = dE;
+        info->work = ex->work;
+    }
+    if (!isfinite(dE)) return TS_REJ_NONFINITE;
+    if (metropolis_reject(dE, rng, u_fixed)) return TS_REJ_METROPOLIS;
+    return TS_MOVE_ACCEPTED;
+}
+
 /* Fast path, cotangent scheme. The vertex is at its trial position; returns the outcome and leaves
  * the caches accepted or restored (the caller restores the position). */
 static ts_move_result vertex_eval_cotan(ts_vesicle *v, int32_t i, const double dx[3], const double xn[3],
                                         ts_rng *rng, double u_fixed, ts_move_info *info)
 {
-    ts_mesh *m = &v->m;
+    static const int next3[3] = {1, 2, 0}, prev3[3] = {2, 0, 1};
+    const ts_mesh *m = &v->m;
     const ts_params *p = &v->p;
     const int nn = m->nn[i];
     const int32_t *ring = m->ring[i], *star = m->star[i];
     const bool angles_on = ts_geom_needs_angles(v);
     const double(*x)[3] = (const double(*)[3])m->x;
 
-    /* Trial star triangles, each in its stored corner order as a full recomputation computes them,
-     * with the slot rows of their three corners: corner ci[j] is i, the next corner ring[j] and the
-     * one after it ring[j+1] (star[j] = (i, ring[j], ring[j+1]) up to rotation). */
-    static const int next3[3] = {1, 2, 0}, prev3[3] = {2, 0, 1};
+    /* Trial star triangles in their stored corner order, as a full recomputation computes them, with
+     * their corner rows. star[j] = (i, ring[j], ring[j+1]) up to rotation: corner ci[j] is i, the next
+     * corner ring[j], the one after ring[j+1]. */
     ts_tri_geom tg[TS_MAX_VALENCE];
-    double rows[TS_MAX_VALENCE][3][TS_SLOT_LANES];
+    double rows[TS_MAX_VALENCE][3][4];
     int ci[TS_MAX_VALENCE];
     double tstretch[TS_MAX_VALENCE];
     double dV = 0, dA = 0, dS = 0;
+    double nsum[TS_MAX_VALENCE + 1][3]; /* star normal sums of i and its ring */
     for (int j = 0; j < nn; j++) {
         const int32_t t = star[j];
         const int32_t *T = m->tri[t];
-        ts_geom_tri_compute_rows(x[T[0]], x[T[1]], x[T[2]], angles_on, &tg[j], rows[j]);
-        ci[j] = ts_geom_corner_of(T, i);
+        ts_geom_tri_compute(x[T[0]], x[T[1]], x[T[2]], angles_on, &tg[j], rows[j]);
+        ci[j] = v->scorner[i][j];
         dV += tg[j].vol - v->tvol[t];
         dA += tg[j].area - v->tarea[t];
         if (p->stretch_on) {
@@ -184,78 +186,81 @@ static ts_move_result vertex_eval_cotan(ts_vesicle *v, int32_t i, const double d
     }
 
     vtx_backup vb[TS_MAX_VALENCE + 1];
-    /* vertex i: every slot is a trial triangle */
     {
-        double acc[TS_SLOT_LANES] = {0, 0, 0, 0, 0, 0, 0, 0};
-        for (int j = 0; j < nn; j++) ts_geom_slot_add(acc, rows[j][ci[j]]);
-        save_vtx(v, i, &vb[0]);
-        ts_geom_vertex_finish(v, i, acc);
+        ts_star_acc acc;
+        ts_star_acc_init(&acc);
+        double h[3], area, angles = 0;
+        for (int j = 0; j < nn; j++) ts_star_acc_add(&acc, rows[j][ci[j]], tg[j].normal);
+        if (angles_on)
+            for (int j = 0; j < nn; j++) angles += tg[j].angle[ci[j]];
+        ts_star_acc_get(&acc, h, &area, nsum[0]);
+        save_vtx(v, i, angles_on, &vb[0]);
+        ts_geom_vertex_finish(v, i, h, area, nsum[0], angles);
         v->ebend[i] = ts_energy_bending(v, i);
     }
     double dE = v->ebend[i] - vb[0].ebend;
 
-    /* Ring neighbour k = ring[j]: with p the position of i in k's ring, slot p of k is i's triangle
-     * star[j-1] = (k, i, ring_k[p+1]) and slot p-1 is star[j] = (k, ring_k[p-1], i); the others are
-     * unchanged and come from the cache. */
-    int slot_a[TS_MAX_VALENCE], slot_b[TS_MAX_VALENCE]; /* k's slots of star[j] and star[j-1] */
+    /* Ring neighbour k = ring[j]: with q the position of i in k's ring, slot q of k is i's triangle
+     * star[j-1] = (k, i, ring_k[q+1]) and slot q-1 is star[j] = (k, ring_k[q-1], i); the other slots
+     * are unchanged and come from the cache. */
     for (int j = 0; j < nn; j++) {
         const int32_t k = ring[j];
         const int jm = j > 0 ? j - 1 : nn - 1;
         const int nk = m->nn[k];
+        const int32_t *sk = m->star[k];
+        const uint8_t *ck = v->scorner[k];
         const int qb = ts_mesh_ring_index(m, k, i), qa = qb > 0 ? qb - 1 : nk - 1;
-        const double(*cached)[TS_SLOT_LANES] = (const double(*)[TS_SLOT_LANES])v->cstar[k];
-        const double *row[TS_MAX_VALENCE];
-        for (int q = 0; q < nk; q++) row[q] = cached[q];
-        row[qa] = rows[j][next3[ci[j]]];
-        row[qb] = rows[jm][prev3[ci[jm]]];
-        slot_a[j] = qa;
-        slot_b[j] = qb;
-        double acc[TS_SLOT_LANES] = {0, 0, 0, 0, 0, 0, 0, 0};
-        for (int q = 0; q < nk; q++) ts_geom_slot_add(acc, row[q]);
-        save_vtx(v, k, &vb[j + 1]);
-        ts_geom_vertex_finish(v, k, acc);
+        const double *hr[TS_MAX_VALENCE], *nr[TS_MAX_VALENCE];
+        for (int q = 0; q < nk; q++) {
+            hr[q] = v->tcorner[sk[q]][ck[q]];
+            nr[q] = v->tnormal[sk[q]];
+        }
+        hr[qa] = rows[j][next3[ci[j]]];
+        nr[qa] = tg[j].normal;
+        hr[qb] = rows[jm][prev3[ci[jm]]];
+        nr[qb] = tg[jm].normal;
+        ts_star_acc acc;
+        ts_star_acc_init(&acc);
+        for (int q = 0; q < nk; q++) ts_star_acc_add(&acc, hr[q], nr[q]);
+        double h[3], area, angles = 0;
+        ts_star_acc_get(&acc, h, &area, nsum[j + 1]);
+        if (angles_on) {
+            for (int q = 0; q < nk; q++)
+                angles += q == qa ? tg[j].angle[next3[ci[j]]]
+                          : q == qb ? tg[jm].angle[prev3[ci[jm]]]
+                                    : v->tangle[sk[q]][ck[q]];
+        }
+        save_vtx(v, k, angles_on, &vb[j + 1]);
+        ts_geom_vertex_finish(v, k, h, area, nsum[j + 1], angles);
         v->ebend[k] = ts_energy_bending(v, k);
         dE += v->ebend[k] - vb[j + 1].ebend;
     }
 
     vertex_extra ex;
-    ts_move_result r = vertex_energy_rest(v, i, dx, xn, dV, dA, dS, &dE, &ex);
-    if (r == TS_MOVE_ACCEPTED) {
-        if (info) {
-            info->dE = dE;
-            info->work = ex.work;
-        }
-        if (!isfinite(dE)) r = TS_REJ_NONFINITE;
-        else if (metropolis_reject(dE, rng, u_fixed)) r = TS_REJ_METROPOLIS;
-    }
+    ts_move_result r = vertex_decide(v, i, dx, xn, dV, dA, dS, dE, rng, u_fixed, info, &ex);
     if (r != TS_MOVE_ACCEPTED) {
-        load_vtx(v, i, &vb[0]);
-        for (int j = 0; j < nn; j++) load_vtx(v, ring[j], &vb[j + 1]);
+        load_vtx(v, i, angles_on, &vb[0]);
+        for (int j = 0; j < nn; j++) load_vtx(v, ring[j], angles_on, &vb[j + 1]);
         return r;
     }
-    /* accept: commit the trial triangles and slot rows */
+    /* accept: commit the trial triangles */
     for (int j = 0; j < nn; j++) {
         const int32_t t = star[j];
         memcpy(v->tnormal[t], tg[j].normal, sizeof tg[j].normal);
         v->tarea[t] = tg[j].area;
         v->tvol[t] = tg[j].vol;
         memcpy(v->tcot[t], tg[j].cot, sizeof tg[j].cot);
+        memcpy(v->tcorner[t], rows[j], sizeof rows[j]);
         if (angles_on) memcpy(v->tangle[t], tg[j].angle, sizeof tg[j].angle);
         if (p->stretch_on) v->estretch[t] = tstretch[j];
-    }
-    for (int j = 0; j < nn; j++) {
-        const int jm = j > 0 ? j - 1 : nn - 1;
-        memcpy(v->cstar[i][j], rows[j][ci[j]], sizeof rows[j][0]);
-        double(*ck)[TS_SLOT_LANES] = v->cstar[ring[j]];
-        memcpy(ck[slot_a[j]], rows[j][next3[ci[j]]], sizeof rows[j][0]);
-        memcpy(ck[slot_b[j]], rows[jm][prev3[ci[jm]]], sizeof rows[j][0]);
     }
     vertex_accept(v, i, dV, dA, &ex);
     return TS_MOVE_ACCEPTED;
 }
 
-/* Reference path (any scheme): back up the star's caches, recompute them in place, restore on
- * rejection. Kept for schemes without a fast path and to test that the fast path has the same bits. */
+/* Reference path (any scheme): recompute the star's caches in place; on rejection put the position
+ * back and recompute them again, which restores the same bits (same inputs, same functions). Kept
+ * for schemes without a fast path and to test that the fast path gives the same trajectory. */
 static ts_move_result vertex_eval_reference(ts_vesicle *v, int32_t i, const double dx[3], const double xo[3],
                                             const double xn[3], ts_rng *rng, double u_fixed, ts_move_info *info)
 {
@@ -263,53 +268,48 @@ static ts_move_result vertex_eval_reference(ts_vesicle *v, int32_t i, const doub
     const ts_params *p = &v->p;
     const int nn = m->nn[i];
     const int32_t *ring = m->ring[i], *star = m->star[i];
-    tri_backup tb[TS_MAX_VALENCE];
-    vtx_backup vb[TS_MAX_VALENCE + 1];
-    for (int j = 0; j < nn; j++) save_tri(v, star[j], &tb[j]);
-    save_vtx(v, i, &vb[0]);
-    for (int j = 0; j < nn; j++) save_vtx(v, ring[j], &vb[j + 1]);
+    double old_vol[TS_MAX_VALENCE], old_area[TS_MAX_VALENCE], old_stretch[TS_MAX_VALENCE];
+    double old_ebend[TS_MAX_VALENCE + 1];
     double dV = 0, dA = 0, dS = 0;
     for (int j = 0; j < nn; j++) {
         int32_t t = star[j];
+        old_vol[j] = v->tvol[t];
+        old_area[j] = v->tarea[t];
+        old_stretch[j] = v->estretch[t];
         ts_geom_triangle(v, t);
-        dV += v->tvol[t] - tb[j].vol;
-        dA += v->tarea[t] - tb[j].area;
+        dV += v->tvol[t] - old_vol[j];
+        dA += v->tarea[t] - old_area[j];
         if (p->stretch_on) {
             v->estretch[t] = ts_energy_stretching(v, v->tarea[t]);
-            dS += v->estretch[t] - tb[j].stretch;
+            dS += v->estretch[t] - old_stretch[j];
         }
     }
+    old_ebend[0] = v->ebend[i];
     ts_geom_vertex(v, i);
     v->ebend[i] = ts_energy_bending(v, i);
-    double dE = v->ebend[i] - vb[0].ebend;
+    double dE = v->ebend[i] - old_ebend[0];
     for (int j = 0; j < nn; j++) {
         int32_t k = ring[j];
+        old_ebend[j + 1] = v->ebend[k];
         ts_geom_vertex(v, k);
         v->ebend[k] = ts_energy_bending(v, k);
-        dE += v->ebend[k] - vb[j + 1].ebend;
+        dE += v->ebend[k] - old_ebend[j + 1];
     }
     vertex_extra ex;
-    ts_move_result r = vertex_energy_rest(v, i, dx, xn, dV, dA, dS, &dE, &ex);
-    if (r == TS_MOVE_ACCEPTED) {
-        if (info) {
-            info->dE = dE;
-            info->work = ex.work;
-        }
-        if (!isfinite(dE)) r = TS_REJ_NONFINITE;
-        else if (metropolis_reject(dE, rng, u_fixed)) r = TS_REJ_METROPOLIS;
-    }
+    ts_move_result r = vertex_decide(v, i, dx, xn, dV, dA, dS, dE, rng, u_fixed, info, &ex);
     if (r != TS_MOVE_ACCEPTED) {
         m->x[i][0] = xo[0];
         m->x[i][1] = xo[1];
         m->x[i][2] = xo[2];
-        for (int j = 0; j < nn; j++) load_tri(v, star[j], &tb[j]);
-        /* the per-slot contributions are re-derived from the restored positions and triangles (same
-         * inputs, same bits), then the saved vertex caches are put back */
+        for (int j = 0; j < nn; j++) {
+            ts_geom_triangle(v, star[j]);
+            v->estretch[star[j]] = old_stretch[j];
+        }
         ts_geom_vertex(v, i);
-        load_vtx(v, i, &vb[0]);
+        v->ebend[i] = old_ebend[0];
         for (int j = 0; j < nn; j++) {
             ts_geom_vertex(v, ring[j]);
-            load_vtx(v, ring[j], &vb[j + 1]);
+            v->ebend[ring[j]] = old_ebend[j + 1];
         }
         return r;
     }
@@ -348,8 +348,40 @@ static ts_move_result vertex_move(ts_vesicle *v, int32_t i, const double dx[3], 
     return r;
 }
 
+/* The sweep moves vertices in index order, and a move reads the caches of the vertex, its ring and
+ * their stars, spread over a dozen arrays: too many streams for the hardware prefetcher once the mesh
+ * outgrows the cache. Ask for the next vertices' data ahead (no effect on any result). */
+#define TS_PREFETCH_AHEAD 8
+static inline void prefetch_vertex(const ts_vesicle *v, int32_t i)
+{
+#if defined(__GNUC__) || defined(__clang__)
+    if (i >= v->m.nv) return;
+    const ts_mesh *m = &v->m;
+    const int nn = m->nn[i];
+    for (int j = 0; j < nn; j++) {
+        const int32_t k = m->ring[i][j], t = m->star[i][j];
+        __builtin_prefetch(m->x[k]);
+        __builtin_prefetch(m->ring[k]);
+        __builtin_prefetch(m->star[k]);
+        __builtin_prefetch(v->scorner[k]);
+        __builtin_prefetch(&v->area[k]);
+        __builtin_prefetch(&v->curv[k]);
+        __builtin_prefetch(v->normal[k]);
+        __builtin_prefetch(&v->ebend[k]);
+        __builtin_prefetch(m->tri[t]);
+        __builtin_prefetch(v->tcorner[t]);
+        __builtin_prefetch(v->tnormal[t]);
+        __builtin_prefetch(&v->tarea[t]);
+        __builtin_prefetch(&v->tvol[t]);
+    }
+#else
+    (void)v, (void)i;
+#endif
+}
+
 ts_move_result ts_move_vertex(ts_vesicle *v, int32_t i, ts_rng *rng, ts_move_info *info)
 {
+    prefetch_vertex(v, i + TS_PREFETCH_AHEAD);
     /* Proposal (reference §5.1): radius uniform in [0, stepsize], isotropic direction. */
     double r = v->p.stepsize * ts_rng_uniform(rng);
     double phi = 2.0 * 3.14159265358979323846 * ts_rng_uniform(rng);
@@ -424,6 +456,64 @@ static inline void load_row(ts_mesh *m, int32_t v, const row_backup *b)
     memcpy(m->star[v], b->star, sizeof(int32_t) * (size_t)b->len);
 }
 
+/* In bond e's quad, replace the opposite vertex from by to. */
+static inline void replace_wing(ts_vesicle *v, int32_t e, int32_t from, int32_t to)
+{
+    int32_t *q = v->bquad[e];
+    if (q[2] == from) q[2] = to;
+    else q[3] = to;
+}
+
+/* After an accepted flip of bond b = (it, k) into (km, kp): lm = (it, km, k) became (kp, km, k) and
+ * lp = (it, k, kp) became (it, km, kp), each keeping its corner slots (trm, trp: the old corners).
+ * Update the triangles' edge bonds, and the quads and length tests of b and of the four edges around. */
+static void update_edge_caches(ts_vesicle *v, int32_t b, int32_t it, int32_t k, int32_t km, int32_t kp,
+                               int32_t lm, int32_t lp, const int32_t trm[3], const int32_t trp[3])
+{
+    const int m_it = ts_geom_corner_of(trm, it), m_km = ts_geom_corner_of(trm, km), m_k = ts_geom_corner_of(trm, k);
+    const int p_it = ts_geom_corner_of(trp, it), p_k = ts_geom_corner_of(trp, k), p_kp = ts_geom_corner_of(trp, kp);
+    int32_t *bm = v->tbond[lm], *bp = v->tbond[lp];
+    const int32_t e_itkm = bm[m_k], e_kkp = bp[p_it]; /* edges it-km (opposite k in lm), k-kp (opposite it in lp) */
+    const int32_t e_kmk = bm[m_it], e_kpit = bp[p_k]; /* edges km-k and kp-it stay where they were */
+    /* lm' = (kp, km, k): kp took it's slot (opposite km-k, unchanged); opposite km: k-kp; opposite k: b */
+    bm[m_km] = e_kkp;
+    bm[m_k] = b;
+    /* lp' = (it, km, kp): km took k's slot (opposite kp-it, unchanged); opposite it: b; opposite kp: it-km */
+    bp[p_it] = b;
+    bp[p_kp] = e_itkm;
+    int32_t *q = v->bquad[b];
+    q[0] = km, q[1] = kp, q[2] = it, q[3] = k;
+    replace_wing(v, e_itkm, k, kp);
+    replace_wing(v, e_kmk, it, kp);
+    replace_wing(v, e_kkp, it, km);
+    replace_wing(v, e_kpit, k, km);
+    /* The cheap tests of the five bonds whose quad changed. */
+    const int32_t changed[5] = {b, e_itkm, e_kmk, e_kkp, e_kpit};
+    for (int q5 = 0; q5 < 5; q5++) v->bflip[changed[q5]] = ts_vesicle_bond_flip_status(v, changed[q5]);
+    /* The valences of the four changed by one (it, k down, km, kp up). A bond's valence test looks at
+     * its ends against TS_MIN_VALENCE and at its opposite vertices against TS_MAX_VALENCE, so it can
+     * only change where a new valence sits at a threshold; then redo every bond that has that vertex
+     * as an end or an opposite vertex. Their stars and star corners are already those of the new
+     * topology (ts_geom_vertex ran on them). */
+    const int32_t quad[4] = {it, k, km, kp};
+    for (int u = 0; u < 4; u++) {
+        const int32_t w = quad[u];
+        const int n = v->m.nn[w];
+        const bool crossed = u < 2 ? (n == TS_MIN_VALENCE || n == TS_MAX_VALENCE - 1)
+                                   : (n == TS_MIN_VALENCE + 1 || n == TS_MAX_VALENCE);
+        if (!crossed) continue;
+        const int32_t *star = v->m.star[w];
+        const uint8_t *sc = v->scorner[w];
+        for (int j = 0; j < v->m.nn[w]; j++) {
+            const int32_t *tb = v->tbond[star[j]];
+            const int c = sc[j];
+            const int32_t e_opp = tb[c], e_inc = tb[c == 0 ? 2 : c - 1]; /* edge w-ring[j] is opposite ring[j+1] */
+            v->bflip[e_opp] = ts_vesicle_bond_flip_status(v, e_opp);
+            v->bflip[e_inc] = ts_vesicle_bond_flip_status(v, e_inc);
+        }
+    }
+}
+
 static ts_move_result flip(ts_vesicle *v, int32_t b, ts_rng *rng, double u_fixed, ts_move_info *info)
 {
     ts_mesh *m = &v->m;
@@ -435,45 +525,60 @@ static ts_move_result flip(ts_vesicle *v, int32_t b, ts_rng *rng, double u_fixed
         info->dx[0] = info->dx[1] = info->dx[2] = 0;
     }
     ts_move_result r = TS_MOVE_ACCEPTED;
-    const int32_t it = m->bond[b][0], k = m->bond[b][1];
-    const int n_it = m->nn[it];
-    const int j = ts_mesh_ring_index(m, it, k);
-    const int jm = j > 0 ? j - 1 : n_it - 1, jp = j + 1 < n_it ? j + 1 : 0;
-    const int32_t km = m->ring[it][jm], kp = m->ring[it][jp];
-    /* cheap hard checks first: valence floor and ceiling, new bond length, topology. The length test
-     * comes before the ring search: it rejects ~95% of attempts, and since every bond is at most dmax
-     * long, an attempt that fails the topology test passes the length test, so the cause counted is
-     * the same in either order. */
-    if (n_it <= TS_MIN_VALENCE || m->nn[k] <= TS_MIN_VALENCE || m->nn[km] >= TS_MAX_VALENCE ||
-        m->nn[kp] >= TS_MAX_VALENCE) {
-        r = TS_REJ_VALENCE;
-        goto done;
+    /* The cheap tests, valence floor and ceiling then the new bond's length, in the reference's
+     * order: their outcome is cached in one byte per bond (v->bflip, ts_vesicle_bond_flip_status) and
+     * kept by every accepted move, so the ~95% of attempts they reject read nothing else. The topology
+     * test comes after the length test: every bond is at most dmax long, so an attempt that fails the
+     * topology test passes the length test, and the cause counted is the same in either order. */
+    const uint8_t st = v->bflip[b];
+    if (!(st & TS_FLIP_UNDEFINED)) {
+        if (st & TS_FLIP_VALENCE) {
+            r = TS_REJ_VALENCE;
+            goto done;
+        }
+        if (st & TS_FLIP_FAR) {
+            r = TS_REJ_BOND_LENGTH;
+            goto done;
+        }
     }
-    {
-        const double *a = m->x[km], *c = m->x[kp];
+    const int32_t it = m->bond[b][0], k = m->bond[b][1];
+    int32_t wa = v->bquad[b][2], wb = v->bquad[b][3];
+    if (st & TS_FLIP_UNDEFINED) { /* inconsistent mesh: the tests from the ring, as the reference does */
+        const int jj = ts_mesh_ring_index(m, it, k), nit = m->nn[it];
+        wa = m->ring[it][jj > 0 ? jj - 1 : nit - 1];
+        wb = m->ring[it][jj + 1 < nit ? jj + 1 : 0];
+        if (m->nn[it] <= TS_MIN_VALENCE || m->nn[k] <= TS_MIN_VALENCE || m->nn[wa] >= TS_MAX_VALENCE ||
+            m->nn[wb] >= TS_MAX_VALENCE) {
+            r = TS_REJ_VALENCE;
+            goto done;
+        }
+        const double *a = m->x[wa], *c = m->x[wb];
         double d0 = a[0] - c[0], d1 = a[1] - c[1], d2 = a[2] - c[2];
         if (d0 * d0 + d1 * d1 + d2 * d2 > p->dmax * p->dmax) {
             r = TS_REJ_BOND_LENGTH;
             goto done;
         }
     }
-    if (ts_mesh_ring_index(m, km, kp) >= 0) {
+    if (ts_mesh_ring_index(m, wa, wb) >= 0) {
         r = TS_REJ_TOPOLOGY;
         goto done;
     }
+    const int n_it = m->nn[it];
+    const int j = ts_mesh_ring_index(m, it, k);
+    const int jm = j > 0 ? j - 1 : n_it - 1, jp = j + 1 < n_it ? j + 1 : 0;
+    const int32_t km = m->ring[it][jm], kp = m->ring[it][jp];
     const int32_t lm = m->star[it][jm]; /* (it, km, k) */
     const int32_t lp = m->star[it][j];  /* (it, k, kp) */
     const int32_t quad[4] = {it, k, km, kp};
     row_backup rb[4];
     double ebend_old[4];
-    tri_backup tbm, tbp;
+    const double vol_m = v->tvol[lm], vol_p = v->tvol[lp], area_m = v->tarea[lm], area_p = v->tarea[lp];
+    const double stretch_m = v->estretch[lm], stretch_p = v->estretch[lp];
     int32_t trm[3], trp[3];
     for (int q = 0; q < 4; q++) {
         save_row(m, quad[q], &rb[q]);
         ebend_old[q] = v->ebend[quad[q]];
     }
-    save_tri(v, lm, &tbm);
-    save_tri(v, lp, &tbp);
     memcpy(trm, m->tri[lm], sizeof trm);
     memcpy(trp, m->tri[lp], sizeof trp);
     const double ebind_old = v->ebind[b];
@@ -499,10 +604,10 @@ static ts_move_result flip(ts_vesicle *v, int32_t b, ts_rng *rng, double u_fixed
     if (p->stretch_on) {
         v->estretch[lm] = ts_energy_stretching(v, v->tarea[lm]);
         v->estretch[lp] = ts_energy_stretching(v, v->tarea[lp]);
-        dE += v->estretch[lm] + v->estretch[lp] - tbm.stretch - tbp.stretch;
+        dE += v->estretch[lm] + v->estretch[lp] - stretch_m - stretch_p;
     }
-    double dV = v->tvol[lm] + v->tvol[lp] - tbm.vol - tbp.vol;
-    double dA = v->tarea[lm] + v->tarea[lp] - tbm.area - tbp.area;
+    double dV = v->tvol[lm] + v->tvol[lp] - vol_m - vol_p;
+    double dA = v->tarea[lm] + v->tarea[lp] - area_m - area_p;
     if (p->pressure_on) dE -= p->pressure * dV;
     if (info) info->dE = dE;
     if (p->constarea == 2 && fabs(v->total_area + dA - v->A0) > v->epsarea) {
@@ -524,19 +629,22 @@ static ts_move_result flip(ts_vesicle *v, int32_t b, ts_rng *rng, double u_fixed
     m->bond[b][0] = km;
     m->bond[b][1] = kp;
     v->ebind[b] = ebind_new;
+    update_edge_caches(v, b, it, k, km, kp, lm, lp, trm, trp);
     v->volume += dV;
     v->total_area += dA;
     goto done;
 
 restore:
-    /* Restore topology and triangles, then re-derive the four vertices' caches from them: the same
-     * inputs through the same functions give back the saved bits (about 1 flip in 10 that reach the
-     * energy is rejected, so this is cheaper than backing up their per-slot rows every time). */
+    /* Restore the topology, then re-derive the two triangles' and the four vertices' caches: the same
+     * inputs through the same functions give back the previous bits (about 1 in 10 flips that reach
+     * the energy is rejected, so this is cheaper than backing the caches up every time). */
     for (int q = 0; q < 4; q++) load_row(m, quad[q], &rb[q]);
     memcpy(m->tri[lm], trm, sizeof trm);
     memcpy(m->tri[lp], trp, sizeof trp);
-    load_tri(v, lm, &tbm);
-    load_tri(v, lp, &tbp);
+    ts_geom_triangle(v, lm);
+    ts_geom_triangle(v, lp);
+    v->estretch[lm] = stretch_m;
+    v->estretch[lp] = stretch_p;
     for (int q = 0; q < 4; q++) {
         ts_geom_vertex(v, quad[q]);
         v->ebend[quad[q]] = ebend_old[q];

@@ -18,8 +18,14 @@ enum {
     TS_TYPE_CMC = 1 | 2 | 4 | 8 | 32                       /* 47 */
 };
 
-/* Discrete curvature scheme (issue 6 adds more; TS_SCHEME_COTAN is the field's REF scheme). */
-typedef enum { TS_SCHEME_COTAN = 0 } ts_scheme;
+/* Discrete curvature scheme (tape key curvature_scheme; docs/physics.md "Curvature schemes"). All feed
+ * the same bending energy (kappa/2)(C1 + C2 - c0)^2 A_i. */
+typedef enum {
+    TS_SCHEME_COTAN = 0,       /* REF: cotangent curvature vector, circumcentric dual area (default) */
+    TS_SCHEME_COTAN_MIXED = 1, /* cotangent curvature vector, mixed Voronoi area (Meyer et al. 2003) */
+    TS_SCHEME_JULICHER = 2     /* Juelicher: mean curvature on edges (dihedral angles), barycentric area */
+} ts_scheme;
+#define TS_SCHEME_LAST TS_SCHEME_JULICHER
 
 /* Adhesion geometry (tape key type_of_adhesion_model). */
 typedef enum {

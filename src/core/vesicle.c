@@ -8,6 +8,7 @@
 
 #include "energy.h"
 #include "force.h"
+#include "geometry.h"
 #include "rng.h"
 
 int ts_vesicle_alloc(ts_vesicle *v, const ts_params *p, int32_t nv)
@@ -32,20 +33,24 @@ int ts_vesicle_alloc(ts_vesicle *v, const ts_params *p, int32_t nv)
     v->ebend = calloc(n, sizeof(double));
     v->fdir = calloc(n, sizeof *v->fdir);
     v->eadh = calloc(n, sizeof(double));
-    /* one 64-byte line per star slot, on line boundaries (aligned_alloc needs a multiple of 64) */
-    v->cstar = aligned_alloc(64, n * sizeof *v->cstar);
-    if (v->cstar) memset(v->cstar, 0, n * sizeof *v->cstar);
+    v->scorner = calloc(n, sizeof *v->scorner);
     v->tnormal = calloc(nt, sizeof *v->tnormal);
     v->tarea = calloc(nt, sizeof(double));
     v->tvol = calloc(nt, sizeof(double));
     v->tcot = calloc(nt, sizeof *v->tcot);
     v->tangle = calloc(nt, sizeof *v->tangle);
+    /* 32-byte corner rows on 32-byte boundaries (aligned_alloc needs a multiple of the alignment) */
+    v->tcorner = aligned_alloc(32, nt * sizeof *v->tcorner);
+    if (v->tcorner) memset(v->tcorner, 0, nt * sizeof *v->tcorner);
     v->estretch = calloc(nt, sizeof(double));
     v->ebind = calloc(nb, sizeof(double));
+    v->bquad = calloc(nb, sizeof *v->bquad);
+    v->bflip = calloc(nb, 1);
+    v->tbond = calloc(nt, sizeof *v->tbond);
     v->fws = ts_force_ws_create(nv);
     if (!v->species || !v->type || !v->c0 || !v->w || !v->f || !v->kappa || !v->kappa2 || !v->adw ||
-        !v->area || !v->curv || !v->gauss || !v->normal || !v->ebend || !v->fdir || !v->eadh || !v->cstar ||
-        !v->tnormal || !v->tarea || !v->tvol || !v->tcot || !v->tangle || !v->estretch || !v->ebind ||
+        !v->area || !v->curv || !v->gauss || !v->normal || !v->ebend || !v->fdir || !v->eadh || !v->scorner ||
+        !v->tnormal || !v->tarea || !v->tvol || !v->tcot || !v->tangle || !v->tcorner || !v->estretch || !v->ebind || !v->bquad || !v->bflip || !v->tbond ||
         !v->fws) {
         ts_vesicle_free(v);
         return -1;
@@ -74,14 +79,18 @@ void ts_vesicle_free(ts_vesicle *v)
     free(v->ebend);
     free(v->fdir);
     free(v->eadh);
-    free(v->cstar);
+    free(v->scorner);
     free(v->tnormal);
     free(v->tarea);
     free(v->tvol);
     free(v->tcot);
     free(v->tangle);
+    free(v->tcorner);
     free(v->estretch);
     free(v->ebind);
+    free(v->bquad);
+    free(v->bflip);
+    free(v->tbond);
     ts_force_ws_destroy(v->fws);
     ts_spatial_free(&v->grid);
     memset(v, 0, sizeof *v);
@@ -100,13 +109,86 @@ void ts_vesicle_set_species(ts_vesicle *v, int32_t i, int s)
     v->adw[i] = sp->adhesion;
 }
 
+/* Bond of every triangle edge and the two wings of every bond, from the rings, triangles and bonds.
+ * Entries that an inconsistent topology leaves undefined are -1 (the flip then takes its slow path;
+ * such a mesh fails ts_mesh_validate anyway). 0 on success, -1 on OOM. */
+static int build_edge_caches(ts_vesicle *v)
+{
+    const ts_mesh *m = &v->m;
+    int32_t (*slot_bond)[TS_MAX_VALENCE] = malloc(sizeof *slot_bond * (size_t)m->nv);
+    if (!slot_bond) return -1;
+    for (int32_t i = 0; i < m->nv; i++)
+        for (int j = 0; j < TS_MAX_VALENCE; j++) slot_bond[i][j] = -1;
+    for (int32_t b = 0; b < m->nb; b++) {
+        int32_t p = m->bond[b][0], q = m->bond[b][1];
+        v->bquad[b][0] = p, v->bquad[b][1] = q, v->bquad[b][2] = v->bquad[b][3] = -1;
+        if (p < 0 || q < 0 || p >= m->nv || q >= m->nv) continue;
+        int jp = ts_mesh_ring_index(m, p, q), jq = ts_mesh_ring_index(m, q, p);
+        if (jp >= 0) slot_bond[p][jp] = b;
+        if (jq >= 0) slot_bond[q][jq] = b;
+    }
+    for (int32_t t = 0; t < m->nt; t++) {
+        const int32_t *T = m->tri[t];
+        for (int c = 0; c < 3; c++) {
+            int32_t u = T[(c + 1) % 3], w = T[(c + 2) % 3];
+            int j = u >= 0 && u < m->nv && w >= 0 && w < m->nv ? ts_mesh_ring_index(m, u, w) : -1;
+            int32_t b = j < 0 ? -1 : slot_bond[u][j];
+            v->tbond[t][c] = b;
+            if (b >= 0 && v->bquad[b][3] < 0) v->bquad[b][v->bquad[b][2] < 0 ? 2 : 3] = T[c];
+        }
+    }
+    free(slot_bond);
+    for (int32_t b = 0; b < m->nb; b++) v->bflip[b] = ts_vesicle_bond_flip_status(v, b);
+    return 0;
+}
+
+int ts_vesicle_check_caches(const ts_vesicle *v, const char **why)
+{
+    const char *dummy;
+    if (!why) why = &dummy;
+    *why = "consistent";
+    const ts_mesh *m = &v->m;
+    for (int32_t t = 0; t < m->nt; t++) {
+        const int32_t *T = m->tri[t];
+        for (int c = 0; c < 3; c++) {
+            if (v->tbond[t][c] < 0) return *why = "tbond undefined", 1;
+            const int32_t *B = m->bond[v->tbond[t][c]];
+            int32_t u = T[(c + 1) % 3], w = T[(c + 2) % 3];
+            if (!((B[0] == u && B[1] == w) || (B[0] == w && B[1] == u))) return *why = "tbond is not the opposite edge", 1;
+            const int32_t *Q = v->bquad[v->tbond[t][c]];
+            if (Q[2] != T[c] && Q[3] != T[c]) return *why = "bquad misses a triangle corner", 2;
+        }
+    }
+    for (int32_t b = 0; b < m->nb; b++) {
+        const int32_t *Q = v->bquad[b];
+        if (Q[0] != m->bond[b][0] || Q[1] != m->bond[b][1]) return *why = "bquad ends differ from the bond", 6;
+        if (v->bflip[b] != ts_vesicle_bond_flip_status(v, b)) return *why = "bflip is stale", 7;
+    }
+    /* corner rows and star corners: a copy recomputed from the positions must have the same bits */
+    double rows[3][4];
+    ts_tri_geom g;
+    for (int32_t t = 0; t < m->nt; t++) {
+        const int32_t *T = m->tri[t];
+        ts_geom_tri_compute(m->x[T[0]], m->x[T[1]], m->x[T[2]], false, &g, rows);
+        if (memcmp(rows, v->tcorner[t], sizeof rows) != 0) return *why = "tcorner differs from a recomputation", 3;
+        if (memcmp(g.normal, v->tnormal[t], sizeof g.normal) != 0 || memcmp(g.cot, v->tcot[t], sizeof g.cot) != 0 ||
+            g.area != v->tarea[t] || g.vol != v->tvol[t])
+            return *why = "triangle cache differs from a recomputation", 4;
+    }
+    for (int32_t i = 0; i < m->nv; i++)
+        for (int j = 0; j < m->nn[i]; j++)
+            if (v->scorner[i][j] != ts_geom_corner_of(m->tri[m->star[i][j]], i)) return *why = "scorner is stale", 5;
+    return 0;
+}
+
 int ts_vesicle_refresh(ts_vesicle *v)
 {
+    if (build_edge_caches(v) != 0) return -1;
     ts_energy_full(v, NULL);
     v->fz_total = 0.0;
     for (int32_t i = 0; i < v->m.nv; i++)
         if (v->type[i] & TS_TYPE_ACTIVE) v->fz_total += v->f[i] * v->fdir[i][2];
-    return ts_spatial_build(&v->grid, (const double (*)[3])v->m.x, v->m.nv, 1.0);
+    return ts_spatial_build(&v->grid, (const double (*)[3])v->m.x, v->m.nv, 1.0, v->p.stepsize);
 }
 
 void ts_vesicle_set_targets(ts_vesicle *v)

@@ -14,10 +14,6 @@
 
 typedef struct ts_rng ts_rng;
 
-/* Lanes of a star-slot row (v->cstar): the slot triangle's contribution to the vertex's curvature
- * vector (3) and dual area (1), its inward unit normal (3) and the vertex's corner angle (1; 0 unless
- * the curvature model uses angles). 8 doubles = one 64-byte cache line. */
-enum { TS_SLOT_H = 0, TS_SLOT_AREA = 3, TS_SLOT_NORMAL = 4, TS_SLOT_ANGLE = 7, TS_SLOT_LANES = 8 };
 typedef struct ts_force_ws ts_force_ws; /* scratch of the force models (force.h) */
 
 /* Why a move was rejected (or accepted). */
@@ -60,21 +56,27 @@ typedef struct ts_vesicle {
     double *ebend;         /* bending energy (kappa/2)(C1+C2-c0)^2 A (+ Gaussian term) */
     double (*fdir)[3];     /* active force direction times inhibition, accepted state */
     double *eadh;          /* adhesion energy */
-    /* per star slot j of vertex i, one cache line: what triangle star[i][j] adds to i's star sums
-     * (lanes TS_SLOT_*: curvature vector, dual area, inward normal, corner angle). Written by
-     * ts_geom_vertex and the vertex move (cotangent scheme); read by the vertex move. */
-    double (*cstar)[TS_MAX_VALENCE][TS_SLOT_LANES];
-
+    uint8_t (*scorner)[TS_MAX_VALENCE]; /* corner (0-2) of vertex i in triangle star[i][j]; with the
+                                         * triangles, written by ts_geom_vertex */
     /* per-triangle caches */
     double (*tnormal)[3];  /* inward unit normal */
     double *tarea;
     double *tvol;          /* signed volume of the tetrahedron with the origin */
     double (*tcot)[3];     /* cotangent of the angle at corner k */
     double (*tangle)[3];   /* corner angles (only with curvature_model 1/2) */
+    double (*tcorner)[3][4]; /* corner k's contribution to the star sums of vertex tri[t][k]: curvature
+                              * vector (0..2) and circumcentric dual area (3) (cotangent scheme) */
     double *estretch;      /* stretching energy */
 
     /* per-bond */
     double *ebind;
+
+    /* topology caches for the bond flip (rebuilt by ts_vesicle_refresh, kept by accepted flips) */
+    int32_t (*bquad)[4];   /* bond b's ends as in m.bond[b], then the two vertices opposite it (the
+                            * third corners of its two triangles, in no particular order) */
+    uint8_t *bflip;        /* outcome of the cheap tests of a flip of b (TS_FLIP_* bits), kept by accepted
+                            * vertex moves and flips: a rejected attempt reads one byte */
+    int32_t (*tbond)[3];   /* bond of the edge of triangle t opposite its corner k */
 
     /* running totals and constraint targets */
     double volume, total_area;
@@ -100,9 +102,39 @@ void ts_vesicle_free(ts_vesicle *v);
 /* Apply species s's properties to vertex i. */
 void ts_vesicle_set_species(ts_vesicle *v, int32_t i, int s);
 
-/* Recompute every cache (triangles, vertices, bonds, adhesion, stretching) and the totals from the
- * positions, topology and properties; rebuild the spatial hash. 0 on success, -1 on OOM. */
+/* Recompute every cache (triangles, vertices, bonds, adhesion, stretching, the flip's topology caches)
+ * and the totals from the positions, topology and properties; rebuild the spatial hash and its
+ * neighbour lists. Call it after changing positions, topology or dmax/stepsize from outside the moves.
+ * 0 on success, -1 on OOM. */
 int ts_vesicle_refresh(ts_vesicle *v);
+
+/* Bits of v->bflip: the valence test of a flip fails (an end has at most TS_MIN_VALENCE neighbours or
+ * an opposite vertex TS_MAX_VALENCE), the length test fails (the opposite vertices are farther apart
+ * than dmax), the quad is undefined (inconsistent mesh: the flip takes its slow path). */
+enum { TS_FLIP_VALENCE = 1, TS_FLIP_FAR = 2, TS_FLIP_UNDEFINED = 4 };
+
+/* The cheap tests of a flip of bond b, as the flip computes them, from its quad, the valences and the
+ * positions. Defines v->bflip[b]. */
+static inline uint8_t ts_vesicle_bond_flip_status(const ts_vesicle *v, int32_t b)
+{
+    const int32_t *q = v->bquad[b];
+    if (q[2] < 0 || q[3] < 0) return TS_FLIP_UNDEFINED;
+    const int32_t *nn = v->m.nn;
+    uint8_t st = 0;
+    if (nn[q[0]] <= TS_MIN_VALENCE || nn[q[1]] <= TS_MIN_VALENCE || nn[q[2]] >= TS_MAX_VALENCE ||
+        nn[q[3]] >= TS_MAX_VALENCE)
+        st |= TS_FLIP_VALENCE;
+    const double *a = v->m.x[q[2]], *c = v->m.x[q[3]];
+    double d0 = a[0] - c[0], d1 = a[1] - c[1], d2 = a[2] - c[2];
+    if (d0 * d0 + d1 * d1 + d2 * d2 > v->p.dmax * v->p.dmax) st |= TS_FLIP_FAR;
+    return st;
+}
+
+/* Check the derived caches that the moves keep incrementally, bit for bit: triangle caches and corner
+ * rows against a recomputation from the positions, star corners, triangle edge bonds and bond quads
+ * against the topology, flip tests against ts_vesicle_bond_flip_status. Returns 0 if they agree, else
+ * a positive code and a static description in *why (tests). */
+int ts_vesicle_check_caches(const ts_vesicle *v, const char **why);
 
 /* Set the constraint targets V0, A0 and the tolerances epsvol, epsarea from the current V and A
  * (reference-model.md §4.5). */

@@ -146,12 +146,13 @@ static void compare_vesicles(const ts_vesicle *a, const ts_vesicle *b)
         for (int j = 0; j < ma->nn[i]; j++) { /* rows beyond nn are scratch after flips */
             rings &= ma->ring[i][j] == mb->ring[i][j];
             stars &= ma->star[i][j] == mb->star[i][j];
-            cstar &= memcmp(a->cstar[i][j], b->cstar[i][j], sizeof a->cstar[i][j]) == 0;
+            cstar &= a->scorner[i][j] == b->scorner[i][j];
         }
     }
     CHECK(rings);
     CHECK(stars);
     CHECK(cstar);
+    CHECK(SAME(a->tcorner, b->tcorner, nt));
     CHECK(SAME(ma->bond, mb->bond, nb));
     CHECK(SAME(ma->tri, mb->tri, nt));
     CHECK(SAME(a->species, b->species, nv));

@@ -1,0 +1,24 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Benchmark program (option TS_BUILD_BENCHMARKS). Not a test: ctest only runs a smoke case that keeps
+# it building and running; timings are never asserted. See docs/performance.md.
+add_executable(ts_bench ts_bench.c)
+target_link_libraries(ts_bench PRIVATE ts_core)
+
+# Record how the core was compiled in every CSV row.
+if(CMAKE_BUILD_TYPE)
+  string(TOUPPER "${CMAKE_BUILD_TYPE}" TS_BENCH_BT)
+  set(TS_BENCH_FLAGS_STR "${CMAKE_C_FLAGS} ${CMAKE_C_FLAGS_${TS_BENCH_BT}}")
+else()
+  set(TS_BENCH_FLAGS_STR "${CMAKE_C_FLAGS}")
+endif()
+get_directory_property(TS_BENCH_OPTS DIRECTORY ${PROJECT_SOURCE_DIR} COMPILE_OPTIONS)
+string(REPLACE ";" " " TS_BENCH_OPTS "${TS_BENCH_OPTS}")
+string(STRIP "${TS_BENCH_FLAGS_STR} ${TS_BENCH_OPTS}" TS_BENCH_FLAGS_STR)
+target_compile_definitions(ts_bench PRIVATE
+  TS_BENCH_FLAGS="${TS_BENCH_FLAGS_STR}"
+  TS_BENCH_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+
+if(TS_BUILD_TESTS OR BUILD_TESTING)
+  add_test(NAME bench.smoke COMMAND ts_bench --smoke)
+  set_tests_properties(bench.smoke PROPERTIES LABELS "bench")
+endif()

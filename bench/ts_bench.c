@@ -1,0 +1,310 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * ts_bench: Monte Carlo sweep throughput of the core on fixed scenarios (issue 5, docs/performance.md).
+ *
+ * Each case (scenario x nshell) starts from the bipyramid with a fixed seed, runs warm-up sweeps, then
+ * `reps` timed repetitions of `sweeps` sweeps each on the same trajectory, and prints one CSV row:
+ * sweeps/s (median, min, max over the repetitions), ns per vertex per sweep (from the median), vertex
+ * and flip acceptance and rejection fractions by cause over all timed sweeps, peak RSS, compiler, flags
+ * and git revision. By default every case runs in a forked child so that peak_rss_kb is the case's own.
+ * This is a measurement, not a test: nothing here asserts a time. */
+#define _POSIX_C_SOURCE 200809L
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "params.h"
+#include "rng.h"
+#include "sweep.h"
+#include "ts_version.h"
+#include "vesicle.h"
+
+#ifndef TS_BENCH_FLAGS
+#define TS_BENCH_FLAGS "unknown"
+#endif
+#ifndef TS_BENCH_BUILD_TYPE
+#define TS_BENCH_BUILD_TYPE "unknown"
+#endif
+
+#define MAX_REPS 64
+
+#if defined(__clang__)
+#define COMPILER "clang " __clang_version__
+#elif defined(__GNUC__)
+#define COMPILER "gcc " __VERSION__
+#else
+#define COMPILER __VERSION__
+#endif
+
+typedef struct scenario {
+    const char *name;
+    void (*setup)(ts_params *p, int32_t nv);
+} scenario;
+
+/* Common to all scenarios: kappa 20, reference defaults otherwise (dmax 1.7, stepsize 0.15). */
+static int32_t frac(int32_t nv, double rho) { return (int32_t)lround(rho * nv); }
+
+static void s_passive(ts_params *p, int32_t nv)
+{
+    (void)nv;
+    p->ncmc = 0;
+}
+
+static void s_active(ts_params *p, int32_t nv)
+{
+    p->ncmc = frac(nv, 0.10);
+    p->c0 = 1.0;
+    p->w = 1.0;
+    p->f = 1.0;
+    p->force_model = TS_FORCE_NORMAL;
+}
+
+static void s_vicsek(ts_params *p, int32_t nv)
+{
+    p->ncmc = frac(nv, 0.20);
+    p->c0 = 1.0;
+    p->w = 1.0;
+    p->f = 1.0;
+    p->force_model = TS_FORCE_VICSEK;
+    p->vicsek_strength = 0.5;
+    p->vicsek_radius = 30.0;
+}
+
+/* Active CMC (as "active") on a flat step-potential substrate just below the bottom apex. */
+static void s_adhesion(ts_params *p, int32_t nv)
+{
+    s_active(p, nv);
+    const double a = TS_BIPYRAMID_EDGE, pi = 3.14159265358979323846;
+    const double xl0 = a / (2.0 * sin(pi / 5.0)), z0 = sqrt(a * a - xl0 * xl0);
+    p->adhesion_on = true;
+    p->adhesion_model = TS_ADH_STEP;
+    p->adhesion_strength = 0.25;
+    p->adhesion_cutoff = 1.0;
+    p->z_adhesion = -p->nshell * z0 - 0.1;
+}
+
+static const scenario scenarios[] = {
+    {"passive", s_passive},
+    {"active", s_active},
+    {"vicsek", s_vicsek},
+    {"adhesion", s_adhesion},
+};
+#define NSCENARIOS ((int)(sizeof scenarios / sizeof scenarios[0]))
+
+static const char *const result_names[TS_REJ_COUNT] = {
+    "accepted", "bond_length", "self_avoid", "floor", "topology",
+    "valence", "volume", "area", "nonfinite", "metropolis",
+};
+
+typedef struct options {
+    const char *scenario; /* NULL: all */
+    int nshell;           /* 0: all of 10, 20, 30, 100 */
+    int reps;
+    long sweeps;          /* 0: about 1e6 vertex attempts per repetition */
+    long warmup;          /* < 0: default */
+    uint64_t seed;
+    bool smoke;
+    bool fork_cases;
+    bool header;
+    const char *csv;
+} options;
+
+/* The clock of the timed loops: by default the CPU time of this thread, so that a shared machine
+ * (other processes taking turns on the core) does not count against the program; --wall for the
+ * monotonic wall clock. */
+static clockid_t bench_clock = CLOCK_THREAD_CPUTIME_ID;
+
+static double now_s(void)
+{
+    struct timespec t;
+    clock_gettime(bench_clock, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static void print_header(FILE *out)
+{
+    fprintf(out, "scenario,nshell,N,sweeps_per_rep,reps,sweeps_per_s_median,sweeps_per_s_min,sweeps_per_s_max,"
+                 "ns_per_vertex_sweep,vertex_acceptance,flip_acceptance");
+    for (int r = 1; r < TS_REJ_COUNT; r++) fprintf(out, ",vertex_rej_%s", result_names[r]);
+    for (int r = 1; r < TS_REJ_COUNT; r++) fprintf(out, ",flip_rej_%s", result_names[r]);
+    fprintf(out, ",peak_rss_kb,clock,compiler,flags,git_revision\n");
+}
+
+/* Run one case and print its row. Returns 0 on success. */
+static int run_case(const options *o, const scenario *sc, int nshell, FILE *out)
+{
+    ts_params p;
+    ts_params_defaults(&p);
+    p.nshell = nshell;
+    p.kappa = 20.0;
+    p.quiet = true;
+    const int32_t nv = 5 * nshell * nshell + 2;
+    sc->setup(&p, nv);
+    long sweeps = o->sweeps;
+    if (sweeps <= 0) sweeps = (long)ceil(1e6 / nv);
+    long warmup = o->warmup >= 0 ? o->warmup : (sweeps > 100 ? sweeps : 100);
+    int reps = o->reps;
+    ts_rng *rng = ts_rng_create(o->seed);
+    ts_vesicle v;
+    if (!rng || ts_vesicle_create(&v, &p, rng) != 0) {
+        fprintf(stderr, "ts_bench: %s nshell %d: cannot create the vesicle\n", sc->name, nshell);
+        ts_rng_destroy(rng);
+        return 1;
+    }
+    if (ts_center(&v) != 0) return 1;
+    for (long s = 0; s < warmup; s++) ts_sweep(&v, rng);
+    if (ts_center(&v) != 0) return 1;
+    memset(&v.count, 0, sizeof v.count);
+    double rate[MAX_REPS];
+    for (int r = 0; r < reps; r++) {
+        double t0 = now_s();
+        for (long s = 0; s < sweeps; s++) ts_sweep(&v, rng);
+        double t1 = now_s();
+        rate[r] = (double)sweeps / (t1 - t0);
+        /* between repetitions, as the run loop does between outer iterations (not timed) */
+        if (ts_center(&v) != 0) return 1;
+    }
+    double sorted[MAX_REPS];
+    memcpy(sorted, rate, sizeof(double) * (size_t)reps);
+    qsort(sorted, (size_t)reps, sizeof(double), cmp_double);
+    double median = reps % 2 ? sorted[reps / 2] : 0.5 * (sorted[reps / 2 - 1] + sorted[reps / 2]);
+    const ts_counters *c = &v.count;
+    double va = c->vertex_attempts ? 1.0 / (double)c->vertex_attempts : 0.0;
+    double fa = c->flip_attempts ? 1.0 / (double)c->flip_attempts : 0.0;
+    struct rusage ru;
+    getrusage(RUSAGE_SELF, &ru);
+    fprintf(out, "%s,%d,%d,%ld,%d,%.2f,%.2f,%.2f,%.1f,%.5f,%.5f", sc->name, nshell, nv, sweeps, reps, median,
+            sorted[0], sorted[reps - 1], 1e9 / (median * nv), (double)c->vertex_result[TS_MOVE_ACCEPTED] * va,
+            (double)c->flip_result[TS_MOVE_ACCEPTED] * fa);
+    for (int r = 1; r < TS_REJ_COUNT; r++) fprintf(out, ",%.5f", (double)c->vertex_result[r] * va);
+    for (int r = 1; r < TS_REJ_COUNT; r++) fprintf(out, ",%.5f", (double)c->flip_result[r] * fa);
+    fprintf(out, ",%ld,%s,\"%s\",\"%s %s\",%s\n", ru.ru_maxrss, bench_clock == CLOCK_MONOTONIC ? "wall" : "cpu",
+            COMPILER, TS_BENCH_BUILD_TYPE, TS_BENCH_FLAGS, TS_GIT_REVISION);
+    fflush(out);
+    ts_vesicle_free(&v);
+    ts_rng_destroy(rng);
+    return 0;
+}
+
+/* Run a case in a child process (its own peak RSS), or in this one. */
+static int dispatch(const options *o, const scenario *sc, int nshell, FILE *out)
+{
+    if (!o->fork_cases) return run_case(o, sc, nshell, out);
+    fflush(out);
+    fflush(stderr);
+    pid_t pid = fork();
+    if (pid < 0) {
+        fprintf(stderr, "ts_bench: fork: %s; running in-process\n", strerror(errno));
+        return run_case(o, sc, nshell, out);
+    }
+    if (pid == 0) {
+        int rc = run_case(o, sc, nshell, out);
+        fflush(out);
+        _exit(rc);
+    }
+    int status = 0;
+    while (waitpid(pid, &status, 0) < 0)
+        if (errno != EINTR) return 1;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 1;
+}
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+            "usage: ts_bench [options]\n"
+            "  --scenario NAME   passive, active, vicsek or adhesion (default: all)\n"
+            "  --nshell N        mesh size, N = 5 nshell^2 + 2 (default: 10, 20, 30 and 100)\n"
+            "  --reps R          timed repetitions per case (default 5, at most %d)\n"
+            "  --sweeps S        sweeps per repetition (default: ceil(1e6 / N))\n"
+            "  --warmup W        warm-up sweeps (default: max(100, sweeps per repetition))\n"
+            "  --seed S          random seed (default 1)\n"
+            "  --smoke           a few sweeps at nshell 3 for every scenario (ctest bench.smoke)\n"
+            "  --no-fork         run all cases in this process (peak_rss_kb is then cumulative)\n"
+            "  --no-header       do not print the CSV header\n"
+            "  --wall            time with the wall clock (default: this thread's CPU time)\n"
+            "  --csv FILE        append rows to FILE instead of standard output\n",
+            MAX_REPS);
+}
+
+int main(int argc, char **argv)
+{
+    options o = {NULL, 0, 5, 0, -1, 1, false, true, true, NULL};
+    for (int a = 1; a < argc; a++) {
+        const char *k = argv[a];
+        const char *val = a + 1 < argc ? argv[a + 1] : NULL;
+        if (!strcmp(k, "--smoke")) o.smoke = true;
+        else if (!strcmp(k, "--no-fork")) o.fork_cases = false;
+        else if (!strcmp(k, "--no-header")) o.header = false;
+        else if (!strcmp(k, "--wall")) bench_clock = CLOCK_MONOTONIC;
+        else if (!strcmp(k, "--help") || !strcmp(k, "-h")) {
+            usage(stdout);
+            return 0;
+        } else if (val && !strcmp(k, "--scenario")) o.scenario = val, a++;
+        else if (val && !strcmp(k, "--nshell")) o.nshell = atoi(val), a++;
+        else if (val && !strcmp(k, "--reps")) o.reps = atoi(val), a++;
+        else if (val && !strcmp(k, "--sweeps")) o.sweeps = atol(val), a++;
+        else if (val && !strcmp(k, "--warmup")) o.warmup = atol(val), a++;
+        else if (val && !strcmp(k, "--seed")) o.seed = strtoull(val, NULL, 10), a++;
+        else if (val && !strcmp(k, "--csv")) o.csv = val, a++;
+        else {
+            fprintf(stderr, "ts_bench: unknown or incomplete option '%s'\n", k);
+            usage(stderr);
+            return 2;
+        }
+    }
+    if (o.smoke) {
+        o.nshell = 3;
+        o.reps = 3;
+        o.sweeps = 5;
+        o.warmup = 5;
+        o.fork_cases = false;
+    }
+    if (o.reps < 1 || o.reps > MAX_REPS || (o.nshell != 0 && o.nshell < 1)) {
+        fprintf(stderr, "ts_bench: bad --reps or --nshell\n");
+        return 2;
+    }
+    int nsc = 0;
+    for (int s = 0; s < NSCENARIOS; s++) nsc += !o.scenario || !strcmp(o.scenario, scenarios[s].name);
+    if (nsc == 0) {
+        fprintf(stderr, "ts_bench: unknown scenario '%s'\n", o.scenario);
+        return 2;
+    }
+    FILE *out = stdout;
+    if (o.csv) {
+        /* a header only if the file is new or empty */
+        FILE *probe = fopen(o.csv, "r");
+        if (probe) {
+            if (fgetc(probe) != EOF) o.header = false;
+            fclose(probe);
+        }
+        out = fopen(o.csv, "a");
+        if (!out) {
+            fprintf(stderr, "ts_bench: cannot open %s: %s\n", o.csv, strerror(errno));
+            return 1;
+        }
+    }
+    if (o.header) print_header(out);
+    static const int sizes[] = {10, 20, 30, 100};
+    int rc = 0;
+    for (int z = 0; z < 4; z++) {
+        int nshell = o.nshell ? o.nshell : sizes[z];
+        for (int s = 0; s < NSCENARIOS; s++)
+            if (!o.scenario || !strcmp(o.scenario, scenarios[s].name)) rc |= dispatch(&o, &scenarios[s], nshell, out);
+        if (o.nshell) break;
+    }
+    if (out != stdout) fclose(out);
+    return rc ? 1 : 0;
+}

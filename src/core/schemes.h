@@ -1,0 +1,41 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * schemes: the curvature schemes other than the REF cotangent one (issue 6, docs/physics.md
+ * "Curvature schemes"), and the triangle-shape test of prevent_obtuse (reference-model.md §3.2).
+ *
+ * Both schemes read the positions and the cached triangle normals and areas (v->tnormal, v->tarea:
+ * ts_geom_triangle first for every triangle that changed) and nothing else of the cotangent caches.
+ * A vertex's result depends on its own star only (its triangles and, for the dihedral angles, pairs
+ * of them), so the locality of the moves is that of the cotangent scheme. */
+#ifndef TS_CORE_SCHEMES_H
+#define TS_CORE_SCHEMES_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "vesicle.h"
+
+/* Recompute v->area[i], v->curv[i] (integrated signed A_i (C1 + C2), positive on a sphere),
+ * v->normal[i] (outward: minus the normalised sum of the star's inward triangle normals),
+ * v->gauss[i] (curvature_model 1 and 2: (2 pi - angle sum) / A_i) and v->scorner[i], for
+ * v->p.scheme TS_SCHEME_COTAN_MIXED or TS_SCHEME_JULICHER (any other value: TS_SCHEME_JULICHER's
+ * barycentric area with the cotangent curvature vector is not a scheme; the caller dispatches). */
+void ts_scheme_vertex(ts_vesicle *v, int32_t i);
+
+/* Name of a scheme as the tape spells it ("cotangent", "cotangent_mixed", "julicher"), or NULL. */
+const char *ts_scheme_name(ts_scheme s);
+
+/* True if the triangle with corners a, b, c is right or obtuse: l_a^2 + l_b^2 <= l_c^2 for some
+ * permutation of its squared side lengths (the field's check_vertex_triangle_obtuse). A degenerate
+ * triangle counts as obtuse. */
+static inline bool ts_tri_right_or_obtuse(const double *a, const double *b, const double *c)
+{
+    double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    double w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    double z[3] = {c[0] - b[0], c[1] - b[1], c[2] - b[2]};
+    double la = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
+    double lb = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
+    double lc = z[0] * z[0] + z[1] * z[1] + z[2] * z[2];
+    return la + lb <= lc || la + lc <= lb || lb + lc <= la;
+}
+
+#endif
