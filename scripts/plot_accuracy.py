@@ -1,0 +1,269 @@
+#!/usr/bin/env python3
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""Charts of docs/accuracy.md from the CSV files that validation/ts_validate writes.
+
+Reads validation/results/*.csv and writes docs/figures/*.png:
+
+  accuracy_energy_vs_cpu.png  sphere bending-energy error and recovered-kappa error against CPU time
+                              per sweep, one curve per scheme (and mesh kind) over nshell
+  accuracy_convergence.png    sphere and torus errors against the number of vertices
+  kappa_spectrum.png          the measured fluctuation spectrum against Milner-Safran
+  failure_map.png             only if validation/results/failure_map.csv exists (format: see
+                              validation/README.md)
+
+Every scheme found in the CSV files is drawn; nothing here lists schemes. Python 3 with matplotlib
+(Debian python3-matplotlib), Agg backend, no other dependency.
+
+usage: scripts/plot_accuracy.py [--results DIR] [--figures DIR]
+"""
+import argparse
+import csv
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+MESH_STYLE = {"regular": ("-", "o"), "thermal": ("--", "s"), "random": (":", "^")}
+
+
+def read_csv(path):
+    if not os.path.exists(path):
+        return []
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def num(row, key):
+    try:
+        return float(row[key])
+    except (KeyError, TypeError, ValueError):
+        return math.nan
+
+
+def scheme_colours(*tables):
+    names = []
+    for t in tables:
+        for r in t:
+            s = r.get("scheme")
+            if s and s not in names:
+                names.append(s)
+    cycle = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    return {s: cycle[i % len(cycle)] for i, s in enumerate(names)}
+
+
+def finite_pos(x):
+    return x == x and x > 0 and math.isfinite(x)
+
+
+def plot_energy_vs_cpu(sphere, kappa, colours, out):
+    fig, axes = plt.subplots(1, 2, figsize=(12.5, 5.2))
+    ax = axes[0]
+    for s, col in colours.items():
+        for mesh, (ls, mk) in MESH_STYLE.items():
+            rows = sorted((r for r in sphere if r["scheme"] == s and r["mesh"] == mesh), key=lambda r: num(r, "nshell"))
+            pts = [(num(r, "cpu_s_per_sweep"), abs(num(r, "energy_err")), int(num(r, "nshell"))) for r in rows]
+            pts = [p for p in pts if finite_pos(p[0]) and finite_pos(p[1])]
+            if not pts:
+                continue
+            ax.plot([p[0] for p in pts], [p[1] for p in pts], ls=ls, marker=mk, color=col, ms=5,
+                    label=f"{s}, {mesh} mesh")
+            if mesh == "regular":
+                for x, y, n in pts:
+                    ax.annotate(str(n), (x, y), textcoords="offset points", xytext=(4, 4), fontsize=7, color=col)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("CPU time per sweep [s] (passive vesicle, kappa = 20)")
+    ax.set_ylabel("|E_bend / 8 pi kappa - 1| on a sphere")
+    ax.set_title("Sphere bending energy (labels: nshell)")
+    ax.grid(True, which="both", alpha=0.3)
+    if ax.lines:
+        ax.legend(fontsize=8)
+
+    ax = axes[1]
+    drawn = False
+    for s, col in colours.items():
+        for kt, mk in zip(sorted({num(r, "kappa_true") for r in kappa if r["scheme"] == s}), "oDsv^"):
+            rows = sorted((r for r in kappa if r["scheme"] == s and num(r, "kappa_true") == kt),
+                          key=lambda r: num(r, "nshell"))
+            xs = [num(r, "cpu_s_per_sweep") for r in rows]
+            ys = [num(r, "ratio") for r in rows]
+            es = [num(r, "ratio_err") for r in rows]
+            if not rows:
+                continue
+            ax.errorbar(xs, ys, yerr=es, color=col, marker=mk, ls="-", capsize=3, label=f"{s}, kappa = {kt:g}")
+            for r, x, y in zip(rows, xs, ys):
+                ax.annotate(str(int(num(r, "nshell"))), (x, y), textcoords="offset points", xytext=(5, 4),
+                            fontsize=7, color=col)
+            drawn = True
+    ax.axhline(1.0, color="k", lw=0.8)
+    ax.set_xscale("log")
+    ax.set_xlabel("CPU time per sweep [s]")
+    ax.set_ylabel("kappa_fit / kappa (Milner-Safran fit, block errors)")
+    ax.set_title("Recovered bending modulus (labels: nshell)")
+    ax.grid(True, which="both", alpha=0.3)
+    if drawn:
+        ax.legend(fontsize=8)
+    else:
+        ax.text(0.5, 0.5, "no kappa measurement in validation/results/kappa.csv", ha="center",
+                transform=ax.transAxes)
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+
+
+def plot_convergence(sphere, cyl, colours, out):
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4.8))
+    quantities = [("area_err", "area"), ("volume_err", "volume"), ("energy_err", "E (c0 = 0)"),
+                  ("energy_c0_err", "E (c0 = 1/R)"), ("h_rms_err", "rms |HR - 1|")]
+    for ax, mesh in zip(axes[:2], ("regular", "thermal")):
+        for s, col in colours.items():
+            rows = sorted((r for r in sphere if r["scheme"] == s and r["mesh"] == mesh), key=lambda r: num(r, "nv"))
+            for (key, lab), mk in zip(quantities, "os^Dv"):
+                pts = [(num(r, "nv"), abs(num(r, key))) for r in rows]
+                pts = [p for p in pts if finite_pos(p[1])]
+                if pts:
+                    ax.plot(*zip(*pts), marker=mk, color=col, ms=4, label=f"{s}: {lab}",
+                            ls="-" if key.startswith("energy") else "--")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("vertices N")
+        ax.set_ylabel("relative error")
+        ax.set_title(f"Sphere, {mesh} mesh")
+        ax.grid(True, which="both", alpha=0.3)
+        if ax.lines:
+            ax.legend(fontsize=7)
+    ax = axes[2]
+    for s, col in colours.items():
+        rows = sorted((r for r in cyl if r["scheme"] == s), key=lambda r: num(r, "nv"))
+        for (key, lab), mk in zip([("energy_err", "E vs torus"), ("energy_cyl_err", "E vs pi kappa L / r"),
+                                   ("energy_c0_err", "E (c0 = 1/2r)"), ("h_max_err", "max |H/H0 - 1|"),
+                                   ("area_err", "area")], "os^Dv"):
+            pts = [(num(r, "nv"), abs(num(r, key))) for r in rows]
+            pts = [p for p in pts if finite_pos(p[1])]
+            if pts:
+                ax.plot(*zip(*pts), marker=mk, color=col, ms=4, label=f"{s}: {lab}")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("vertices N")
+    ax.set_ylabel("relative error")
+    ax.set_title("Torus R/r = 10 (periodic cylinder)")
+    ax.grid(True, which="both", alpha=0.3)
+    if ax.lines:
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+
+
+def plot_spectrum(spec, colours, out):
+    """kappa_l / kappa = 1 / (<u_l^2> kappa (l-1) l (l+1) (l+2)) per mode (sigmabar = 0 reading), against l
+    and against l / sqrt(N): 1 where the spectrum follows Milner-Safran with the input kappa."""
+    fig, axes = plt.subplots(1, 2, figsize=(12.5, 5))
+    groups = sorted({(r["scheme"], int(r["nshell"]), float(r["kappa_true"])) for r in spec})
+    cycle = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    schemes = sorted({g[0] for g in groups})
+    styles = ["-", "--", ":", "-."]
+    for gi, (s, ns, k) in enumerate(groups):
+        rows = sorted((r for r in spec if (r["scheme"], int(r["nshell"]), float(r["kappa_true"])) == (s, ns, k)),
+                      key=lambda r: int(r["l"]))
+        rows = [r for r in rows if int(r["l"]) >= 2 and num(r, "P") > 0]
+        nv = 5 * ns * ns + 2
+        ls, ys, es = [], [], []
+        for r in rows:
+            l = int(r["l"])
+            lam = (l - 1) * l * (l + 1) * (l + 2)
+            y = 1.0 / (num(r, "P") * k * lam)
+            ls.append(l)
+            ys.append(y)
+            es.append(y * num(r, "P_err") / num(r, "P"))
+        style = styles[schemes.index(s) % len(styles)]
+        col = cycle[gi % len(cycle)] if len(schemes) == 1 else colours.get(s)
+        lab = f"{s}, nshell {ns} (N = {nv}), kappa = {k:g}"
+        axes[0].errorbar(ls, ys, yerr=es, marker="os^Dv<>p"[gi % 8], capsize=3, color=col, ls=style, label=lab)
+        axes[1].errorbar([l / math.sqrt(nv) for l in ls], ys, yerr=es, marker="os^Dv<>p"[gi % 8], capsize=3,
+                         color=col, ls=style, label=lab)
+    for ax, xl in zip(axes, ("l", "l / sqrt(N)")):
+        ax.axhline(1.0, color="k", lw=0.8)
+        ax.set_xlabel(xl)
+        ax.set_ylabel("kappa_l / kappa = 1 / (<u_lm^2> kappa (l-1) l (l+1) (l+2))")
+        ax.set_ylim(0, 1.3)
+        ax.grid(True, alpha=0.3)
+        if groups:
+            ax.legend(fontsize=8, loc="lower left")
+    axes[0].set_title("Per-mode bending modulus (sigmabar = 0 reading)")
+    axes[1].set_title("The same against the mode's scale relative to the mesh")
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+
+
+def plot_failure_map(rows, colours, out):
+    params = []
+    for r in rows:
+        if r["parameter"] not in params:
+            params.append(r["parameter"])
+    fig, axes = plt.subplots(2, len(params), figsize=(4.2 * len(params), 7), squeeze=False)
+    for j, par in enumerate(params):
+        for s, col in colours.items():
+            sel = sorted((r for r in rows if r["scheme"] == s and r["parameter"] == par), key=lambda r: num(r, "value"))
+            if not sel:
+                continue
+            xs = [num(r, "value") for r in sel]
+            axes[0][j].plot(xs, [num(r, "obtuse_frac") for r in sel], marker="o", color=col, label=s)
+            axes[1][j].plot(xs, [abs(num(r, "energy_err")) for r in sel], marker="o", color=col, label=s)
+        axes[0][j].set_title(par)
+        axes[0][j].set_ylabel("fraction of obtuse triangles")
+        axes[1][j].set_ylabel("|energy error|")
+        axes[1][j].set_yscale("log")
+        axes[1][j].set_xlabel(par)
+        for i in range(2):
+            axes[i][j].grid(True, alpha=0.3)
+            if axes[i][j].lines:
+                axes[i][j].legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--results", default=os.path.join(ROOT, "validation", "results"))
+    ap.add_argument("--figures", default=os.path.join(ROOT, "docs", "figures"))
+    a = ap.parse_args()
+    sphere = read_csv(os.path.join(a.results, "sphere.csv"))
+    cyl = read_csv(os.path.join(a.results, "cylinder.csv"))
+    kappa = read_csv(os.path.join(a.results, "kappa.csv"))
+    spec = read_csv(os.path.join(a.results, "kappa_spectrum.csv"))
+    fail = read_csv(os.path.join(a.results, "failure_map.csv"))
+    if not sphere:
+        print(f"plot_accuracy: no {os.path.join(a.results, 'sphere.csv')}; run validation/run.sh", file=sys.stderr)
+        return 1
+    os.makedirs(a.figures, exist_ok=True)
+    colours = scheme_colours(sphere, cyl, kappa, spec, fail)
+    written = []
+    p = os.path.join(a.figures, "accuracy_energy_vs_cpu.png")
+    plot_energy_vs_cpu(sphere, kappa, colours, p)
+    written.append(p)
+    p = os.path.join(a.figures, "accuracy_convergence.png")
+    plot_convergence(sphere, cyl, colours, p)
+    written.append(p)
+    if spec:
+        p = os.path.join(a.figures, "kappa_spectrum.png")
+        plot_spectrum(spec, colours, p)
+        written.append(p)
+    if fail:
+        p = os.path.join(a.figures, "failure_map.png")
+        plot_failure_map(fail, colours, p)
+        written.append(p)
+    for p in written:
+        print(f"plot_accuracy: wrote {os.path.relpath(p, ROOT)}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

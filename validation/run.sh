@@ -1,0 +1,101 @@
+#!/bin/sh
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Regenerate every validation CSV (validation/results/) and every chart (docs/figures/) of
+# docs/accuracy.md and docs/validation.md with the settings documented there.
+#
+#   validation/run.sh            full run (about 16 minutes on 2 cores; see docs/accuracy.md)
+#   validation/run.sh --quick    smoke test: short runs, CSV and PNG under $BUILD/validation-quick/
+#                                (the committed results are left alone)
+#   validation/run.sh --plot     only redraw the charts from the committed CSV files
+#
+# Environment: BUILD (build directory, default build-val), JOBS (parallel kappa runs, default 2),
+# PYTHON (an interpreter with matplotlib; default python3, else /usr/bin/python3).
+set -eu
+cd "$(dirname "$0")/.."
+ROOT=$(pwd)
+BUILD=${BUILD:-build-val}
+JOBS=${JOBS:-2}
+mode=full
+case "${1:-}" in
+  --quick) mode=quick ;;
+  --plot) mode=plot ;;
+  "") ;;
+  *) echo "usage: validation/run.sh [--quick | --plot]" >&2; exit 2 ;;
+esac
+
+PYTHON=${PYTHON:-python3}
+if ! "$PYTHON" -c 'import matplotlib' 2>/dev/null; then
+  if /usr/bin/python3 -c 'import matplotlib' 2>/dev/null; then PYTHON=/usr/bin/python3
+  else echo "run.sh: no python3 with matplotlib (apt-get install python3-matplotlib)" >&2; exit 1; fi
+fi
+
+if [ "$mode" = plot ]; then
+  exec "$PYTHON" scripts/plot_accuracy.py
+fi
+
+if [ "$mode" = quick ]; then
+  RES=$ROOT/$BUILD/validation-quick/results
+  FIG=$ROOT/$BUILD/validation-quick/figures
+  # sweeps: kappa equil/production, equilibrium equil/production
+  KEQ=2000 KSW=10000 EEQ=2000 ESW=4000 NEST=40 SPHERE_NS=5,8,10,15,20
+else
+  RES=$ROOT/validation/results
+  FIG=$ROOT/docs/figures
+  KEQ=40000 KSW=600000 EEQ=40000 ESW=100000 NEST=400 SPHERE_NS=5,8,10,15,20,30,40,60
+fi
+LOG=$ROOT/$BUILD/validation-logs
+mkdir -p "$RES" "$FIG" "$LOG"
+start=$(date +%s)
+
+cmake -S . -B "$BUILD" -DTS_WERROR=ON >/dev/null
+cmake --build "$BUILD" -j2 --target ts_validate >/dev/null
+TV=$ROOT/$BUILD/validation/ts_validate
+
+echo "run.sh: sphere, cylinder, synthetic"
+"$TV" sphere --nshell "$SPHERE_NS" --out "$RES/sphere.csv" 2>"$LOG/sphere.log"
+"$TV" cylinder --out "$RES/cylinder.csv" 2>"$LOG/cylinder.log"
+"$TV" synthetic --out "$RES/synthetic.csv" 2>"$LOG/synthetic.log"
+
+# kappa: kappa = 10 and 20 at nshell 10 (the committed measurement), and kappa = 20 at nshell 8 and
+# 14 for the accuracy-against-cost curve; one CSV each, merged below. Two lanes of about equal length
+# run side by side when JOBS >= 2 (CPU time per sweep is process CPU time, so the lanes do not
+# inflate it much).
+tmp=$RES/.kappa
+rm -rf "$tmp"
+mkdir -p "$tmp"
+kappa_run() { # kappa nshell
+  "$TV" kappa --kappa "$1" --nshell "$2" --equil "$KEQ" --sweeps "$KSW" \
+      --out "$tmp/k$1-n$2.csv" --spectrum "$tmp/s$1-n$2.csv" 2>"$tmp/k$1-n$2.log"
+}
+lane_a() { kappa_run 20 14 && kappa_run 20 8; }
+lane_b() { kappa_run 10 10 && kappa_run 20 10 &&
+           "$TV" estimator --sweeps "$NEST" --out "$RES/estimator.csv" 2>"$LOG/estimator.log"; }
+echo "run.sh: kappa (4 runs) and estimator"
+if [ "$JOBS" -ge 2 ]; then
+  lane_a & pa=$!
+  lane_b & pb=$!
+  fail=
+  wait $pa || fail=1
+  wait $pb || fail=1
+else
+  fail=
+  { lane_a && lane_b; } || fail=1
+fi
+if [ -n "$fail" ]; then echo "run.sh: a kappa or estimator run failed; see $tmp/*.log" >&2; exit 1; fi
+merge() { # merge CSV files with one header
+  first=1
+  for f in "$@"; do
+    if [ $first = 1 ]; then cat "$f"; first=0; else tail -n +2 "$f"; fi
+  done
+}
+merge "$tmp"/k10-n10.csv "$tmp"/k20-n10.csv "$tmp"/k20-n8.csv "$tmp"/k20-n14.csv >"$RES/kappa.csv"
+merge "$tmp"/s10-n10.csv "$tmp"/s20-n10.csv "$tmp"/s20-n8.csv "$tmp"/s20-n14.csv >"$RES/kappa_spectrum.csv"
+cat "$tmp"/*.log >"$LOG/kappa.log"
+rm -rf "$tmp"
+
+echo "run.sh: equilibrium"
+"$TV" equilibrium --equil "$EEQ" --sweeps "$ESW" --out "$RES/equilibrium.csv" 2>"$LOG/equilibrium.log"
+
+"$PYTHON" scripts/plot_accuracy.py --results "$RES" --figures "$FIG"
+end=$(date +%s)
+echo "run.sh: done in $((end - start)) s; CSV in $RES, figures in $FIG, logs in $LOG"
