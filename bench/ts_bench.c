@@ -100,8 +100,9 @@ static const scenario scenarios[] = {
 
 static const char *const result_names[TS_REJ_COUNT] = {
     "accepted", "bond_length", "self_avoid", "floor", "topology",
-    "valence", "volume", "area", "nonfinite", "metropolis",
+    "valence", "volume", "area", "nonfinite", "metropolis", "obtuse",
 };
+_Static_assert(TS_REJ_COUNT == 11, "a move outcome was added: name it in result_names");
 
 typedef struct options {
     const char *scenario; /* NULL: all */

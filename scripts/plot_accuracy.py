@@ -218,6 +218,7 @@ def plot_failure_map(rows, colours, out):
             axes[1][j].plot(xs, [abs(num(r, "energy_err")) for r in sel], marker="o", color=col, label=s)
         axes[0][j].set_title(par)
         axes[0][j].set_ylabel("fraction of obtuse triangles")
+        axes[0][j].set_ylim(bottom=0)
         axes[1][j].set_ylabel("|energy error|")
         axes[1][j].set_yscale("log")
         axes[1][j].set_xlabel(par)

@@ -116,6 +116,12 @@ bond_model=0
 
 # curvature model- 0: only mean curvature, 1: Gaussian curavture for anisotropic proteins, 2: Gaussian curavture (but not energy) for all
 curvature_model=0
+# curvature scheme (this program; docs/tape.md): cotangent (the field's, default), cotangent_mixed
+# (Meyer's mixed area), julicher (dihedral angles, barycentric area)
+#curvature_scheme=cotangent
+# 1: reject vertex moves and bond flips that make a right or obtuse triangle (the field's later code;
+# it stops almost every flip)
+#prevent_obtuse=0
 # xk2: second bending modulus: due to Gauss-Bonet, excees (xkG-xkG0)
 xk2=0 
 

@@ -8,8 +8,8 @@
 
 const ts_val_scheme ts_val_schemes[] = {
     {TS_SCHEME_COTAN, "cotangent"},
-    /* {TS_SCHEME_COTAN_MIXED, "cotangent_mixed"}, */
-    /* {TS_SCHEME_JULICHER, "julicher"}, */
+    {TS_SCHEME_COTAN_MIXED, "cotangent_mixed"},
+    {TS_SCHEME_JULICHER, "julicher"},
 };
 const int ts_val_nschemes = (int)(sizeof ts_val_schemes / sizeof ts_val_schemes[0]);
 

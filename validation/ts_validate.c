@@ -22,6 +22,8 @@ static const double PI = 3.14159265358979323846;
 
 #define MAX_LIST 16
 
+int ts_val_cmd_failmap(const char *scheme, int nshell, long sweeps, uint64_t seed, FILE *out); /* failmap.c */
+
 typedef struct options {
     const char *cmd;
     const char *scheme;  /* NULL: all */
@@ -52,6 +54,8 @@ static void usage(FILE *f)
             "  estimator    the kappa fit on synthetic Milner-Safran ensembles (known kappa, sigmabar)\n"
             "  kappa        kappa from the fluctuation spectrum of a passive vesicle (Milner-Safran)\n"
             "  equilibrium  two replicas: energy distributions (KS) and acceptance rates over time\n"
+            "  failmap      failure map: short runs over kappa, c0, stepsize, dmax and large f; mesh\n"
+            "               quality, non-finite rejections, sphere-energy error, active work\n"
             "options:\n"
             "  --scheme NAME    one scheme (default: every scheme in validation/schemes.c)\n"
             "  --nshell N[,N]   mesh size(s) (sphere default 5,8,10,15,20,30,40,60; kappa 10;\n"
@@ -785,6 +789,8 @@ int main(int argc, char **argv)
     else if (!strcmp(o.cmd, "estimator")) rc = cmd_estimator(&o, out);
     else if (!strcmp(o.cmd, "kappa")) rc = cmd_kappa(&o, out);
     else if (!strcmp(o.cmd, "equilibrium")) rc = cmd_equilibrium(&o, out);
+    else if (!strcmp(o.cmd, "failmap"))
+        rc = ts_val_cmd_failmap(o.scheme, o.n_nshell ? o.nshell[0] : 10, o.sweeps > 0 ? o.sweeps : 2000, o.seed, out);
     else {
         fprintf(stderr, "ts_validate: unknown command '%s'\n", o.cmd);
         usage(stderr);

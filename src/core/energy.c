@@ -7,6 +7,7 @@
 #include <math.h>
 
 #include "geometry.h"
+#include "schemes.h"
 
 double ts_energy_bending(const ts_vesicle *v, int32_t i)
 {
@@ -101,6 +102,7 @@ void ts_energy_full(ts_vesicle *v, ts_energy *e)
         vol += v->tvol[t];
         area += v->tarea[t];
     }
+    if (ts_scheme_has_edges(v)) ts_scheme_all_edges(v);
     for (int32_t i = 0; i < m->nv; i++) {
         ts_geom_vertex(v, i);
         v->ebend[i] = ts_energy_bending(v, i);

@@ -10,6 +10,8 @@
 
 #include <string.h>
 
+#include "schemes.h"
+
 void ts_geom_triangle(ts_vesicle *v, int32_t t)
 {
     const int32_t *T = v->m.tri[t];
@@ -49,6 +51,10 @@ static void vertex_cotan(ts_vesicle *v, int32_t i)
 void ts_geom_vertex(ts_vesicle *v, int32_t i)
 {
     switch (v->p.scheme) {
+    case TS_SCHEME_COTAN_MIXED:
+    case TS_SCHEME_JULICHER:
+        ts_scheme_vertex(v, i);
+        break;
     case TS_SCHEME_COTAN:
     default:
         vertex_cotan(v, i);

@@ -19,6 +19,7 @@
 #include "energy.h"
 #include "geometry.h"
 #include "rng.h"
+#include "schemes.h"
 
 typedef struct vtx_backup {
     double area, curv, gauss, normal[3], ebend;
@@ -74,6 +75,10 @@ static inline ts_move_result vertex_checks(const ts_vesicle *v, int32_t i, const
     if (p->adhesion_on && ts_energy_below_floor(v, xn)) return TS_REJ_FLOOR;
     /* 3. self-avoidance: every other vertex farther than 1 */
     if (ts_spatial_any_within(&v->grid, (const double (*)[3])m->x, xn, i, 1.0)) return TS_REJ_SELF_AVOID;
+    /* 4. prevent_obtuse (reference §3.2): every star triangle (i, ring[j], ring[j+1]) at xn stays acute */
+    if (p->prevent_obtuse)
+        for (int j = 0; j < nn; j++)
+            if (ts_tri_right_or_obtuse(xn, m->x[ring[j]], m->x[ring[j + 1 < nn ? j + 1 : 0]])) return TS_REJ_OBTUSE;
     return TS_MOVE_ACCEPTED;
 }
 
@@ -284,6 +289,7 @@ static ts_move_result vertex_eval_reference(ts_vesicle *v, int32_t i, const doub
             dS += v->estretch[t] - old_stretch[j];
         }
     }
+    if (ts_scheme_has_edges(v)) ts_scheme_star_edges(v, i);
     old_ebend[0] = v->ebend[i];
     ts_geom_vertex(v, i);
     v->ebend[i] = ts_energy_bending(v, i);
@@ -305,6 +311,7 @@ static ts_move_result vertex_eval_reference(ts_vesicle *v, int32_t i, const doub
             ts_geom_triangle(v, star[j]);
             v->estretch[star[j]] = old_stretch[j];
         }
+        if (ts_scheme_has_edges(v)) ts_scheme_star_edges(v, i);
         ts_geom_vertex(v, i);
         v->ebend[i] = old_ebend[0];
         for (int j = 0; j < nn; j++) {
@@ -514,6 +521,18 @@ static void update_edge_caches(ts_vesicle *v, int32_t b, int32_t it, int32_t k, 
     }
 }
 
+/* Edge cache of the scheme (Juelicher) after the two triangles of a flip changed: the diagonal (a, c)
+ * of the quad (it, k, km, kp) and its four sides. */
+static void flip_edges(ts_vesicle *v, int32_t a, int32_t c, const int32_t quad[4])
+{
+    const int32_t it = quad[0], k = quad[1], km = quad[2], kp = quad[3];
+    ts_scheme_edge(v, a, c);
+    ts_scheme_edge(v, it, km);
+    ts_scheme_edge(v, km, k);
+    ts_scheme_edge(v, k, kp);
+    ts_scheme_edge(v, kp, it);
+}
+
 static ts_move_result flip(ts_vesicle *v, int32_t b, ts_rng *rng, double u_fixed, ts_move_info *info)
 {
     ts_mesh *m = &v->m;
@@ -563,6 +582,12 @@ static ts_move_result flip(ts_vesicle *v, int32_t b, ts_rng *rng, double u_fixed
         r = TS_REJ_TOPOLOGY;
         goto done;
     }
+    /* prevent_obtuse (reference §3.2): the two new triangles (it, wa, wb) and (k, wa, wb) stay acute */
+    if (p->prevent_obtuse && (ts_tri_right_or_obtuse(m->x[it], m->x[wa], m->x[wb]) ||
+                              ts_tri_right_or_obtuse(m->x[k], m->x[wa], m->x[wb]))) {
+        r = TS_REJ_OBTUSE;
+        goto done;
+    }
     const int n_it = m->nn[it];
     const int j = ts_mesh_ring_index(m, it, k);
     const int jm = j > 0 ? j - 1 : n_it - 1, jp = j + 1 < n_it ? j + 1 : 0;
@@ -593,6 +618,7 @@ static ts_move_result flip(ts_vesicle *v, int32_t b, ts_rng *rng, double u_fixed
 
     ts_geom_triangle(v, lm);
     ts_geom_triangle(v, lp);
+    if (ts_scheme_has_edges(v)) flip_edges(v, km, kp, quad);
     double dE = 0;
     for (int q = 0; q < 4; q++) {
         ts_geom_vertex(v, quad[q]);
@@ -643,6 +669,7 @@ restore:
     memcpy(m->tri[lp], trp, sizeof trp);
     ts_geom_triangle(v, lm);
     ts_geom_triangle(v, lp);
+    if (ts_scheme_has_edges(v)) flip_edges(v, it, k, quad);
     v->estretch[lm] = stretch_m;
     v->estretch[lp] = stretch_p;
     for (int q = 0; q < 4; q++) {

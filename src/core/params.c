@@ -14,6 +14,7 @@ void ts_params_defaults(ts_params *p)
     p->stepsize = 0.15;
     p->scheme = TS_SCHEME_COTAN;
     p->curvature_model = 0;
+    p->prevent_obtuse = false;
     p->kappa = 20.0;
     p->kappa2 = 0.0;
     p->ncmc = 50;

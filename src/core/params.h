@@ -97,6 +97,7 @@ typedef struct ts_params {
     double stepsize;          /* maximal displacement of a vertex move */
     ts_scheme scheme;
     int curvature_model;      /* 0 mean only, 1 Gaussian for anisotropic CMC, 2 K for all (energy anisotropic) */
+    bool prevent_obtuse;      /* reject vertex moves and flips that would make a right or obtuse triangle */
 
     /* membrane defaults (bare vertices) */
     double kappa;             /* xk0 */

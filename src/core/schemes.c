@@ -27,6 +27,7 @@
 #include "schemes.h"
 
 #include <math.h>
+#include <string.h>
 
 static const double PI = 3.14159265358979323846;
 
@@ -40,6 +41,69 @@ static inline int corner_of(const int32_t *T, int32_t i)
     return (T[1] == i) + 2 * (T[2] == i);
 }
 
+/* l theta of edge (a, w) seen from a: w = ring[a][j], between star[a][j-1] and star[a][j]. *tl, *tr
+ * receive those two triangles. */
+static double edge_value(const ts_vesicle *v, int32_t a, int j, int32_t *tl, int32_t *tr)
+{
+    const ts_mesh *m = &v->m;
+    const int nn = m->nn[a];
+    *tl = m->star[a][j > 0 ? j - 1 : nn - 1];
+    *tr = m->star[a][j];
+    const double *n1 = v->tnormal[*tl], *n2 = v->tnormal[*tr];
+    const double *xa = m->x[a], *xw = m->x[m->ring[a][j]];
+    const double e[3] = {xw[0] - xa[0], xw[1] - xa[1], xw[2] - xa[2]};
+    const double c[3] = {n1[1] * n2[2] - n1[2] * n2[1], n1[2] * n2[0] - n1[0] * n2[2], n1[0] * n2[1] - n1[1] * n2[0]};
+    const double l = sqrt(dot3(e, e));
+    return l * atan2(dot3(c, e), l * dot3(n1, n2)); /* atan2((n1 x n2) . e / l, n1 . n2), l > 0 */
+}
+
+void ts_scheme_edge(ts_vesicle *v, int32_t u, int32_t w)
+{
+    const ts_mesh *m = &v->m;
+    const int32_t a = u < w ? u : w, b = u < w ? w : u;
+    const int j = ts_mesh_ring_index(m, a, b);
+    if (j < 0) return;
+    int32_t t[2];
+    const double val = edge_value(v, a, j, &t[0], &t[1]);
+    for (int q = 0; q < 2; q++) {
+        const int32_t *T = m->tri[t[q]];
+        v->tedge[t[q]][3 - corner_of(T, a) - corner_of(T, b)] = val;
+    }
+}
+
+void ts_scheme_star_edges(ts_vesicle *v, int32_t i)
+{
+    const int nn = v->m.nn[i];
+    const int32_t *ring = v->m.ring[i];
+    for (int j = 0; j < nn; j++) {
+        ts_scheme_edge(v, i, ring[j]);
+        ts_scheme_edge(v, ring[j], ring[j + 1 < nn ? j + 1 : 0]);
+    }
+}
+
+void ts_scheme_all_edges(ts_vesicle *v)
+{
+    for (int32_t b = 0; b < v->m.nb; b++) ts_scheme_edge(v, v->m.bond[b][0], v->m.bond[b][1]);
+}
+
+int32_t ts_scheme_check_edges(const ts_vesicle *v)
+{
+    const ts_mesh *m = &v->m;
+    int32_t bad = 0;
+    for (int32_t a = 0; a < m->nv; a++)
+        for (int j = 0; j < m->nn[a]; j++) {
+            const int32_t b = m->ring[a][j];
+            if (b < a) continue;
+            int32_t t[2];
+            const double val = edge_value(v, a, j, &t[0], &t[1]);
+            for (int q = 0; q < 2; q++) {
+                const int32_t *T = m->tri[t[q]];
+                bad += memcmp(&v->tedge[t[q]][3 - corner_of(T, a) - corner_of(T, b)], &val, sizeof val) != 0;
+            }
+        }
+    return bad;
+}
+
 const char *ts_scheme_name(ts_scheme s)
 {
     switch (s) {
@@ -50,71 +114,100 @@ const char *ts_scheme_name(ts_scheme s)
     return NULL;
 }
 
-void ts_scheme_vertex(ts_vesicle *v, int32_t i)
+/* Sum of the corner angles at i, atan2(2 A_k, e_k . e_{k+1}) (curvature_model 1 and 2). */
+static double angle_sum(const ts_vesicle *v, int32_t i)
 {
     const ts_mesh *m = &v->m;
     const int nn = m->nn[i];
-    const int32_t *ring = m->ring[i], *star = m->star[i];
-    const double(*x)[3] = (const double(*)[3])m->x;
-    const double *xi = x[i];
-    const bool angles_on = v->p.curvature_model == 1 || v->p.curvature_model == 2;
-    const bool julicher = v->p.scheme == TS_SCHEME_JULICHER;
-    uint8_t *sc = v->scorner[i];
+    const double *xi = m->x[i];
+    double s = 0, ea[3], eb[3];
+    const double *q = m->x[m->ring[i][0]];
+    for (int c = 0; c < 3; c++) ea[c] = q[c] - xi[c];
+    for (int k = 0; k < nn; k++) {
+        q = m->x[m->ring[i][k + 1 < nn ? k + 1 : 0]];
+        for (int c = 0; c < 3; c++) eb[c] = q[c] - xi[c];
+        s += atan2(2.0 * v->tarea[m->star[i][k]], dot3(ea, eb));
+        for (int c = 0; c < 3; c++) ea[c] = eb[c];
+    }
+    return s;
+}
 
-    double e[TS_MAX_VALENCE][3];
-    for (int k = 0; k < nn; k++) {
-        const double *q = x[ring[k]];
-        e[k][0] = q[0] - xi[0];
-        e[k][1] = q[1] - xi[1];
-        e[k][2] = q[2] - xi[2];
-    }
-    double ns[3] = {0, 0, 0}, h[3] = {0, 0, 0};
-    double area = 0, angles = 0, ltheta = 0;
-    for (int k = 0; k < nn; k++) {
-        const int32_t t = star[k];
-        sc[k] = (uint8_t)corner_of(m->tri[t], i);
-        const double *n = v->tnormal[t];
-        const double at = v->tarea[t];
-        const int kn = k + 1 < nn ? k + 1 : 0;
-        const double *ea = e[k], *eb = e[kn];
-        ns[0] += n[0];
-        ns[1] += n[1];
-        ns[2] += n[2];
-        const double dab = dot3(ea, eb);
-        if (angles_on) angles += atan2(2.0 * at, dab);
-        if (julicher) {
-            area += at / 3.0;
-            /* edge (i, ring[k]) between star[k-1] and star[k] */
-            const double *n1 = v->tnormal[star[k > 0 ? k - 1 : nn - 1]];
-            double c[3] = {n1[1] * n[2] - n1[2] * n[1], n1[2] * n[0] - n1[0] * n[2], n1[0] * n[1] - n1[1] * n[0]};
-            double l = sqrt(dot3(ea, ea));
-            ltheta += l * atan2(dot3(c, ea) / l, dot3(n1, n));
-        } else {
-            const double laa = dot3(ea, ea), lbb = dot3(eb, eb);
-            const double da = laa - dab; /* at a: (x_i - x_a) . (x_b - x_a) */
-            const double db = lbb - dab; /* at b: (x_i - x_b) . (x_a - x_b) */
-            const double inv = 0.5 / at; /* cot = dot / |cross| = dot / (2 A_t) */
-            const double cota = da * inv, cotb = db * inv;
-            h[0] += 0.5 * (cotb * ea[0] + cota * eb[0]);
-            h[1] += 0.5 * (cotb * ea[1] + cota * eb[1]);
-            h[2] += 0.5 * (cotb * ea[2] + cota * eb[2]);
-            if (dab < 0) area += 0.5 * at;
-            else if (da < 0 || db < 0) area += 0.25 * at;
-            else area += 0.125 * (cotb * laa + cota * lbb);
-        }
-    }
-    double curv;
-    if (julicher) {
-        curv = 0.5 * ltheta;
-    } else {
-        double s = dot3(ns, h) >= 0 ? 1.0 : -1.0;
-        curv = s * sqrt(dot3(h, h));
-    }
+/* Area, curvature and Gaussian curvature done: the outward normal from the sum of inward normals. */
+static void finish(ts_vesicle *v, int32_t i, double area, double curv, const double ns[3])
+{
     v->area[i] = area;
     v->curv[i] = curv;
-    if (angles_on) v->gauss[i] = (2.0 * PI - angles) / area;
+    if (v->p.curvature_model == 1 || v->p.curvature_model == 2) v->gauss[i] = (2.0 * PI - angle_sum(v, i)) / area;
     double nl = sqrt(dot3(ns, ns));
     v->normal[i][0] = -ns[0] / nl;
     v->normal[i][1] = -ns[1] / nl;
     v->normal[i][2] = -ns[2] / nl;
+}
+
+static void vertex_julicher(ts_vesicle *v, int32_t i)
+{
+    const ts_mesh *m = &v->m;
+    const int nn = m->nn[i];
+    const int32_t *star = m->star[i];
+    uint8_t *sc = v->scorner[i];
+    double ns[3] = {0, 0, 0}, area = 0, ltheta = 0;
+    for (int k = 0; k < nn; k++) {
+        const int32_t t = star[k];
+        const int c = corner_of(m->tri[t], i);
+        sc[k] = (uint8_t)c;
+        const double *n = v->tnormal[t];
+        ns[0] += n[0];
+        ns[1] += n[1];
+        ns[2] += n[2];
+        area += v->tarea[t];
+        /* edge (i, ring[k]) of star[k] = (i, ring[k], ring[k+1]): opposite the corner of ring[k+1] */
+        ltheta += v->tedge[t][c == 0 ? 2 : c - 1];
+    }
+    finish(v, i, area / 3.0, 0.5 * ltheta, ns);
+}
+
+static void vertex_mixed(ts_vesicle *v, int32_t i)
+{
+    const ts_mesh *m = &v->m;
+    const int nn = m->nn[i];
+    const int32_t *ring = m->ring[i], *star = m->star[i];
+    const double *xi = m->x[i];
+    uint8_t *sc = v->scorner[i];
+    double ns[3] = {0, 0, 0}, h[3] = {0, 0, 0}, area = 0, ea[3], eb[3];
+    const double *q = m->x[ring[0]];
+    for (int c = 0; c < 3; c++) ea[c] = q[c] - xi[c];
+    double laa = dot3(ea, ea);
+    for (int k = 0; k < nn; k++) {
+        const int32_t t = star[k];
+        sc[k] = (uint8_t)corner_of(m->tri[t], i);
+        const double *n = v->tnormal[t];
+        ns[0] += n[0];
+        ns[1] += n[1];
+        ns[2] += n[2];
+        q = m->x[ring[k + 1 < nn ? k + 1 : 0]];
+        for (int c = 0; c < 3; c++) eb[c] = q[c] - xi[c];
+        const double at = v->tarea[t];
+        const double dab = dot3(ea, eb), lbb = dot3(eb, eb);
+        const double da = laa - dab; /* at a: (x_i - x_a) . (x_b - x_a) */
+        const double db = lbb - dab; /* at b: (x_i - x_b) . (x_a - x_b) */
+        const double inv = 0.5 / at; /* cot = dot / |cross| = dot / (2 A_t) */
+        const double cota = da * inv, cotb = db * inv;
+        h[0] += 0.5 * (cotb * ea[0] + cota * eb[0]);
+        h[1] += 0.5 * (cotb * ea[1] + cota * eb[1]);
+        h[2] += 0.5 * (cotb * ea[2] + cota * eb[2]);
+        if (dab < 0) area += 0.5 * at;                          /* obtuse at i */
+        else if (da < 0 || db < 0) area += 0.25 * at;           /* obtuse at a or b */
+        else area += 0.125 * (cotb * laa + cota * lbb);         /* Voronoi (circumcentric) piece */
+        for (int c = 0; c < 3; c++) ea[c] = eb[c];
+        laa = lbb;
+    }
+    /* sign as the REF: +1 if (sum of inward normals) . h >= 0 */
+    const double s = dot3(ns, h) >= 0 ? 1.0 : -1.0;
+    finish(v, i, area, s * sqrt(dot3(h, h)), ns);
+}
+
+void ts_scheme_vertex(ts_vesicle *v, int32_t i)
+{
+    if (v->p.scheme == TS_SCHEME_JULICHER) vertex_julicher(v, i);
+    else vertex_mixed(v, i);
 }

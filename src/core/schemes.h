@@ -21,6 +21,29 @@
  * barycentric area with the cotangent curvature vector is not a scheme; the caller dispatches). */
 void ts_scheme_vertex(ts_vesicle *v, int32_t i);
 
+/* The Juelicher scheme caches l theta per edge (v->tedge, in both triangles of the edge): after the
+ * triangles that changed have been recomputed (ts_geom_triangle) and before their vertices are
+ * (ts_geom_vertex), the edges whose dihedral angle changed must be recomputed with the functions
+ * below. Other schemes keep no edge cache. */
+static inline bool ts_scheme_has_edges(const ts_vesicle *v)
+{
+    return v->p.scheme == TS_SCHEME_JULICHER;
+}
+
+/* Recompute the cached l theta of edge (u, w) (an edge of the mesh) in both its triangles. The value
+ * is computed from the end with the lower index, so it does not depend on the order of u and w. */
+void ts_scheme_edge(ts_vesicle *v, int32_t u, int32_t w);
+
+/* The 2 nn edges whose dihedral angle depends on the star triangles of vertex i: (i, ring[j]) and
+ * (ring[j], ring[j+1]). */
+void ts_scheme_star_edges(ts_vesicle *v, int32_t i);
+
+/* Every edge (a full recomputation). */
+void ts_scheme_all_edges(ts_vesicle *v);
+
+/* Number of triangle edge slots whose cached value differs from a recomputation (tests). */
+int32_t ts_scheme_check_edges(const ts_vesicle *v);
+
 /* Name of a scheme as the tape spells it ("cotangent", "cotangent_mixed", "julicher"), or NULL. */
 const char *ts_scheme_name(ts_scheme s);
 

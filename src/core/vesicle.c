@@ -10,6 +10,7 @@
 #include "force.h"
 #include "geometry.h"
 #include "rng.h"
+#include "schemes.h"
 
 int ts_vesicle_alloc(ts_vesicle *v, const ts_params *p, int32_t nv)
 {
@@ -43,6 +44,7 @@ int ts_vesicle_alloc(ts_vesicle *v, const ts_params *p, int32_t nv)
     v->tcorner = aligned_alloc(32, nt * sizeof *v->tcorner);
     if (v->tcorner) memset(v->tcorner, 0, nt * sizeof *v->tcorner);
     v->estretch = calloc(nt, sizeof(double));
+    v->tedge = calloc(nt, sizeof *v->tedge);
     v->ebind = calloc(nb, sizeof(double));
     v->bquad = calloc(nb, sizeof *v->bquad);
     v->bflip = calloc(nb, 1);
@@ -50,7 +52,7 @@ int ts_vesicle_alloc(ts_vesicle *v, const ts_params *p, int32_t nv)
     v->fws = ts_force_ws_create(nv);
     if (!v->species || !v->type || !v->c0 || !v->w || !v->f || !v->kappa || !v->kappa2 || !v->adw ||
         !v->area || !v->curv || !v->gauss || !v->normal || !v->ebend || !v->fdir || !v->eadh || !v->scorner ||
-        !v->tnormal || !v->tarea || !v->tvol || !v->tcot || !v->tangle || !v->tcorner || !v->estretch || !v->ebind || !v->bquad || !v->bflip || !v->tbond ||
+        !v->tnormal || !v->tarea || !v->tvol || !v->tcot || !v->tangle || !v->tcorner || !v->estretch || !v->tedge || !v->ebind || !v->bquad || !v->bflip || !v->tbond ||
         !v->fws) {
         ts_vesicle_free(v);
         return -1;
@@ -87,6 +89,7 @@ void ts_vesicle_free(ts_vesicle *v)
     free(v->tangle);
     free(v->tcorner);
     free(v->estretch);
+    free(v->tedge);
     free(v->ebind);
     free(v->bquad);
     free(v->bflip);
@@ -178,6 +181,7 @@ int ts_vesicle_check_caches(const ts_vesicle *v, const char **why)
     for (int32_t i = 0; i < m->nv; i++)
         for (int j = 0; j < m->nn[i]; j++)
             if (v->scorner[i][j] != ts_geom_corner_of(m->tri[m->star[i][j]], i)) return *why = "scorner is stale", 5;
+    if (ts_scheme_has_edges(v) && ts_scheme_check_edges(v) != 0) return *why = "tedge differs from a recomputation", 8;
     return 0;
 }
 

@@ -28,6 +28,8 @@ typedef enum {
     TS_REJ_AREA,          /* constareaswitch = 2 tolerance */
     TS_REJ_NONFINITE,     /* the energy change was NaN or infinite (FIX D3) */
     TS_REJ_METROPOLIS,
+    TS_REJ_OBTUSE,        /* prevent_obtuse: a triangle of the new state would be right or obtuse (after
+                           * the other hard tests; appended so that earlier values keep their numbers) */
     TS_REJ_COUNT
 } ts_move_result;
 
@@ -67,6 +69,8 @@ typedef struct ts_vesicle {
     double (*tcorner)[3][4]; /* corner k's contribution to the star sums of vertex tri[t][k]: curvature
                               * vector (0..2) and circumcentric dual area (3) (cotangent scheme) */
     double *estretch;      /* stretching energy */
+    double (*tedge)[3];    /* Juelicher scheme only: l theta of the edge of triangle t opposite its corner k
+                            * (both triangles of an edge hold the same bits; src/core/schemes.c) */
 
     /* per-bond */
     double *ebind;

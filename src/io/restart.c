@@ -181,6 +181,7 @@ typedef struct entry {
     kind k;
     void *ptr;
     bool seen;
+    bool optional; /* a record added after version 1: a file without it is read with the default */
 } entry;
 
 #define MAX_ENTRIES 512
@@ -207,6 +208,14 @@ static void add(elist *l, kind k, void *ptr, const char *fmt, ...)
     e->k = k;
     e->ptr = ptr;
     e->seen = false;
+    e->optional = false;
+}
+
+/* The last entry added is optional (added to the format after version 1; the reader keeps the value
+ * the destination held, the default, when the record is missing). */
+static void optional_last(elist *l)
+{
+    if (l->n > 0 && !l->overflow) l->e[l->n - 1].optional = true;
 }
 
 /* Every field of ts_params, by name, in declaration order; species table and arrays element-wise. */
@@ -219,6 +228,8 @@ static void param_entries(elist *l, ts_params *p)
     P(stepsize, K_DOUBLE);
     P(scheme, K_SCHEME);
     P(curvature_model, K_INT);
+    P(prevent_obtuse, K_BOOL);
+    optional_last(l); /* added with the curvature schemes (issue 6); default false */
     P(kappa, K_DOUBLE);
     P(kappa2, K_DOUBLE);
     P(ncmc, K_INT);
@@ -289,10 +300,16 @@ static void param_entries(elist *l, ts_params *p)
 static void counter_entries(elist *l, ts_counters *c, const char *prefix)
 {
     add(l, K_U64, &c->vertex_attempts, "%s.vertex_attempts", prefix);
-    for (int r = 0; r < TS_REJ_COUNT; r++)
+    /* results from TS_REJ_OBTUSE on were added after version 1: optional, default 0 */
+    for (int r = 0; r < TS_REJ_COUNT; r++) {
         add(l, K_U64, &c->vertex_result[r], "%s.vertex_result.%d", prefix, r);
+        if (r >= TS_REJ_OBTUSE) optional_last(l);
+    }
     add(l, K_U64, &c->flip_attempts, "%s.flip_attempts", prefix);
-    for (int r = 0; r < TS_REJ_COUNT; r++) add(l, K_U64, &c->flip_result[r], "%s.flip_result.%d", prefix, r);
+    for (int r = 0; r < TS_REJ_COUNT; r++) {
+        add(l, K_U64, &c->flip_result[r], "%s.flip_result.%d", prefix, r);
+        if (r >= TS_REJ_OBTUSE) optional_last(l);
+    }
     add(l, K_DOUBLE, &c->work, "%s.work", prefix);
 }
 
@@ -917,7 +934,8 @@ static int r_entries(const rd *r, const char *tag, const uint8_t *p, size_t n, e
         }
     }
     for (size_t i = 0; i < l->n; i++)
-        if (!l->e[i].seen) return refuse(r, "section %s: field '%s' is missing", tag, l->e[i].name);
+        if (!l->e[i].seen && !l->e[i].optional)
+            return refuse(r, "section %s: field '%s' is missing", tag, l->e[i].name);
     return TS_RESTART_OK;
 }
 
@@ -1072,6 +1090,9 @@ static int decode(const rd *r, const sect *S, ts_vesicle *v, ts_rng *rng, ts_res
     rc = r_entries(r, "PARM", S[S_PARM].p, S[S_PARM].len, l);
     if (rc) return rc;
     if (p.nshell < 1) return refuse(r, "section PARM: nshell = %d (must be >= 1)", p.nshell);
+    if ((int)p.scheme < 0 || (int)p.scheme > TS_SCHEME_LAST)
+        return refuse(r, "section PARM: scheme = %d is not a known curvature scheme (0 to %d)", (int)p.scheme,
+                      TS_SCHEME_LAST);
     if (!(p.dmax > 0) || !(p.stepsize >= 0))
         return refuse(r, "section PARM: dmax = %g, stepsize = %g are not usable", p.dmax, p.stepsize);
     if (p.nconversions < 0 || p.nconversions > TS_MAX_CONVERSIONS)
@@ -1182,6 +1203,8 @@ static int decode(const rd *r, const sect *S, ts_vesicle *v, ts_rng *rng, ts_res
 
     /* CNTR */
     ts_counters c1, c2;
+    memset(&c1, 0, sizeof c1); /* optional records (later outcomes) default to 0 */
+    memset(&c2, 0, sizeof c2);
     l->n = 0;
     counter_entries(l, &c1, "count");
     counter_entries(l, &c2, "iteration_start");

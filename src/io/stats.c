@@ -19,8 +19,9 @@ static const char *const cause_names[TS_REJ_COUNT] = {
     [TS_REJ_SELF_AVOID] = "self_avoid",   [TS_REJ_FLOOR] = "floor",
     [TS_REJ_TOPOLOGY] = "topology",       [TS_REJ_VALENCE] = "valence",
     [TS_REJ_VOLUME] = "volume",           [TS_REJ_AREA] = "area",
-    [TS_REJ_NONFINITE] = "nonfinite",     [TS_REJ_METROPOLIS] = "metropolis"};
-_Static_assert(TS_REJ_COUNT == 10, "a move outcome was added: name its column in cause_names");
+    [TS_REJ_NONFINITE] = "nonfinite",     [TS_REJ_METROPOLIS] = "metropolis",
+    [TS_REJ_OBTUSE] = "obtuse"};
+_Static_assert(TS_REJ_COUNT == 11, "a move outcome was added: name its column in cause_names");
 
 /* The leading columns keep the reference's names and spellings (Sucess, lamdba1). */
 static const char *const leading_columns =

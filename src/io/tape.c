@@ -113,6 +113,9 @@ struct key_spec {
     X(K_BTABLE, "binding_table", VT_LIST, NOFIELD, KIND_MODEL, R_ANY, 0, 0, 0, NULL)               \
     X(K_CURV, "curvature_model", VT_INT, FIELD(curvature_model), KIND_MODEL, R_SET, 0, 0,          \
       BIT(0) | BIT(1) | BIT(2), NULL)                                                              \
+    X(K_SCHEME, "curvature_scheme", VT_STR, NOFIELD, KIND_MODEL, R_ANY, 0, 0, 0, NULL)            \
+    X(K_OBTUSE, "prevent_obtuse", VT_INT, FIELD(prevent_obtuse), KIND_MODEL, R_SET, 0, 0,           \
+      BIT(0) | BIT(1), NULL)                                                                       \
     X(K_FORCE, "force_model", VT_INT, FIELD(force_model), KIND_MODEL, R_SET, 0, 0,                 \
       BIT(0) | BIT(1) | BIT(2) | BIT(3) | BIT(16) | BIT(17), NULL)                                 \
     X(K_VSTR, "vicsek_strength", VT_FLOAT, FIELD(vicsek_strength), KIND_MODEL, R_ANY, 0, 0, 0,     \
@@ -2085,6 +2088,46 @@ static void build_species(struct load *ld, const struct scan_result *sr, const b
     p->ncmc = total > INT_MAX ? INT_MAX : (int)total;
 }
 
+/* curvature_scheme, by name (ts_scheme; docs/physics.md "Curvature schemes"). */
+static const char *const SCHEME_NAMES[] = {"cotangent", "cotangent_mixed", "julicher"};
+_Static_assert(sizeof SCHEME_NAMES / sizeof *SCHEME_NAMES == TS_SCHEME_LAST + 1,
+               "a curvature scheme was added: name it in SCHEME_NAMES and docs/tape.md");
+
+static void build_scheme(struct load *ld, const struct scan_result *sr, const bool *ok,
+                         ts_params *p)
+{
+    const struct keyval *kv = &sr->vals[K_SCHEME];
+    if (kv->set && kv->valid) {
+        int scheme = -1;
+        for (int s = 0; s <= TS_SCHEME_LAST; s++)
+            if (strcmp(kv->raw, SCHEME_NAMES[s]) == 0)
+                scheme = s;
+        if (scheme < 0) {
+            error_at(ld, origin_of_key(ld, kv),
+                     "curvature_scheme = %s is not allowed (allowed values: cotangent, "
+                     "cotangent_mixed, julicher)",
+                     kv->raw);
+            return;
+        }
+        p->scheme = (ts_scheme)scheme;
+    }
+    /* where the schemes break (docs/physics.md, "Curvature schemes") */
+    const struct keyval *dk = &sr->vals[K_DMAX], *ok_ = &sr->vals[K_OBTUSE];
+    if (ok[K_DMAX] && ok[K_OBTUSE] && p->dmax >= 2 && p->scheme == TS_SCHEME_COTAN &&
+        !p->prevent_obtuse)
+        note_at(ld, origin_of_key(ld, dk->set ? dk : kv),
+                "dmax = %g >= 2 with curvature_scheme = cotangent: triangles can become almost "
+                "degenerate, the circumcentric dual areas negative and the bending energy unbounded "
+                "below; curvature_scheme = cotangent_mixed or julicher (or prevent_obtuse = 1) keep "
+                "it bounded",
+                p->dmax);
+    if (ok[K_OBTUSE] && p->prevent_obtuse)
+        note_at(ld, origin_of_key(ld, ok_),
+                "prevent_obtuse = 1: flipping the bond between two acute triangles makes an obtuse "
+                "one, so almost no bond flip is accepted and the mesh keeps its initial "
+                "connectivity");
+}
+
 /* bond_model / binding, and binding_table. */
 static void build_binding(struct load *ld, const struct scan_result *sr, const bool *ok,
                           ts_params *p)
@@ -2560,6 +2603,7 @@ static int load(const char *name, const char *text, const char *path, const char
     int sp_line[TS_MAX_SPECIES];
     build_species(&ld, sr, ok, &t->p, sp_line);
     build_binding(&ld, sr, ok, &t->p);
+    build_scheme(&ld, sr, ok, &t->p);
     build_conversions(&ld, sr, ok, &t->p);
     if (ld.nerrors == 0) {
         int which = -1;

@@ -733,6 +733,90 @@ static void inconsistent_contents(void)
     free_run(&a);
 }
 
+static void edit_scheme(uint8_t *b, size_t len) { put_le(b + find_record(b, len, "PARM", "scheme"), 7, 8); }
+
+/* Remove record `name` from section tag (shifting what follows, fixing the section's length and CRC);
+ * returns the new file length, or len if there is no such record. */
+static size_t remove_record(uint8_t *b, size_t len, const char *tag, const char *name)
+{
+    long at = find_record(b, len, tag, name);
+    if (at < 0) return len;
+    size_t pl = 0;
+    long off = find_section(b, len, tag, &pl);
+    size_t start = (size_t)at - 2 - strlen(name), n = (size_t)at + 8 - start; /* u8 length, name, kind, value */
+    memmove(b + start, b + start + n, len - start - n);
+    put_le(b + off + 4, pl - n, 8);
+    fix_crc(b, (size_t)off);
+    return len - n;
+}
+
+/* Records added after format version 1 (prevent_obtuse, the TS_REJ_OBTUSE counters) are optional: a
+ * file without them (written before they existed) is read with the defaults. The scheme must be a
+ * known one. The curvature scheme and prevent_obtuse survive a round trip. */
+static void optional_records(void)
+{
+    run a;
+    CHECK(make_run(&a, 2, ACTIVE, 4, true, 21) == 0);
+    a.v.p.scheme = TS_SCHEME_JULICHER;
+    a.v.p.prevent_obtuse = true;
+    a.v.count.vertex_result[TS_REJ_OBTUSE] = 5;
+    a.v.count.flip_result[TS_REJ_OBTUSE] = 6;
+    CHECK(ts_vesicle_refresh(&a.v) == 0);
+    uint8_t *buf = NULL;
+    size_t len = 0;
+    CHECK(encode(&a, &buf, &len) == 0);
+    if (buf) {
+        ts_vesicle v;
+        ts_restart_meta m;
+        ts_rng *rng = ts_rng_create(1);
+        sink s;
+        int rc = ts_restart_read_mem(buf, len, "t.bin", &v, rng, &m, sink_open(&s));
+        CHECK_MSG(rc == TS_RESTART_OK, "%s", sink_text(&s));
+        if (rc == TS_RESTART_OK) {
+            CHECK(v.p.scheme == TS_SCHEME_JULICHER && v.p.prevent_obtuse);
+            CHECK(v.count.vertex_result[TS_REJ_OBTUSE] == 5 && v.count.flip_result[TS_REJ_OBTUSE] == 6);
+            CHECK(v.area[0] == a.v.area[0] && v.curv[0] == a.v.curv[0]); /* caches of the scheme */
+            ts_vesicle_free(&v);
+            ts_restart_meta_clear(&m);
+        }
+        ts_rng_destroy(rng);
+
+        /* as written before these records existed */
+        uint8_t *old = malloc(len);
+        if (old) {
+            memcpy(old, buf, len);
+            size_t n = remove_record(old, len, "PARM", "prevent_obtuse"), expect = len - (2 + 14 + 8);
+            char name[64];
+            static const char *const prefix[2] = {"count", "iteration_start"};
+            for (int q = 0; q < 2; q++)
+                for (int r = TS_REJ_OBTUSE; r < TS_REJ_COUNT; r++) {
+                    snprintf(name, sizeof name, "%s.vertex_result.%d", prefix[q], r);
+                    n = remove_record(old, n, "CNTR", name);
+                    expect -= 2 + strlen(name) + 8;
+                    snprintf(name, sizeof name, "%s.flip_result.%d", prefix[q], r);
+                    n = remove_record(old, n, "CNTR", name);
+                    expect -= 2 + strlen(name) + 8;
+                }
+            CHECK(n == expect);
+            rng = ts_rng_create(1);
+            rc = ts_restart_read_mem(old, n, "old.bin", &v, rng, &m, sink_open(&s));
+            CHECK_MSG(rc == TS_RESTART_OK, "%s", sink_text(&s));
+            if (rc == TS_RESTART_OK) {
+                CHECK(v.p.scheme == TS_SCHEME_JULICHER && !v.p.prevent_obtuse);
+                CHECK(v.count.vertex_result[TS_REJ_OBTUSE] == 0 && v.count.flip_result[TS_REJ_OBTUSE] == 0);
+                CHECK(v.count.vertex_attempts == a.v.count.vertex_attempts);
+                ts_vesicle_free(&v);
+                ts_restart_meta_clear(&m);
+            }
+            ts_rng_destroy(rng);
+            free(old);
+        }
+        check_edit(buf, len, "PARM", edit_scheme, "scheme = 7 is not a known curvature scheme");
+    }
+    free(buf);
+    free_run(&a);
+}
+
 /* ---- crash-safe writing -------------------------------------------------------------------------- */
 
 static void prev_kept(void)
@@ -809,13 +893,13 @@ static void params_layout_guard(void)
 {
     if (sizeof(long) != 8 || sizeof(void *) != 8) return;
     CHECK_MSG(
-        sizeof(ts_params) == 1880 && sizeof(ts_species) == 120 && sizeof(ts_conversion) == 24,
+        sizeof(ts_params) == 1888 && sizeof(ts_species) == 120 && sizeof(ts_conversion) == 24,
         "ts_params is %zu bytes, ts_species %zu, ts_conversion %zu: update param_entries in src/io/restart.c",
         sizeof(ts_params), sizeof(ts_species), sizeof(ts_conversion));
-    CHECK_MSG(TS_REJ_COUNT == 10 && sizeof(ts_counters) == 184,
+    CHECK_MSG(TS_REJ_COUNT == 11 && sizeof(ts_counters) == 200,
               "ts_counters changed: update counter_entries in src/io/restart.c");
 }
 
 TEST_MAIN("restart", roundtrip_bit_identical, continuation_bit_exact, continuation_inside_iteration,
           truncated_everywhere, flipped_byte_each_section, wrong_version_and_magic, field_dump_recognised,
-          empty_and_missing, inconsistent_contents, prev_kept, params_layout_guard)
+          empty_and_missing, inconsistent_contents, optional_records, prev_kept, params_layout_guard)

@@ -259,8 +259,8 @@ static void test_all_keys(void)
         snprintf(pat, sizeof pat, "\n%s = ", keys[n]);
         CHECK_MSG(strstr(text, pat) != NULL, "%s not in all_keys.tape", keys[n]);
     }
-    CHECK(n == 60); /* §10.2 (53), the adhesion_cutoff alias, the 4 legacy keys, binding and
-                       binding_table */
+    CHECK(n == 62); /* §10.2 (53), the adhesion_cutoff alias, the 4 legacy keys, binding,
+                       binding_table, curvature_scheme and prevent_obtuse */
     /* every key of reference-model.md §10.2 */
     static const char *const ref[] = {
         "nshell", "dmax", "dmin_interspecies", "xk0", "xk2", "stepsize", "pswitch", "pressure",
@@ -307,6 +307,8 @@ static void test_all_keys(void)
     CHECK_NEAR(p->bind_table[1][0], 0.5, 0, 0);
     CHECK_NEAR(p->bind_table[0][0], 0.0, 0, 0);
     CHECK(p->curvature_model == 2);
+    CHECK(p->scheme == TS_SCHEME_JULICHER);
+    CHECK(p->prevent_obtuse);
     CHECK(p->force_model == TS_FORCE_VICSEK_INVERSE);
     CHECK_NEAR(p->vicsek_strength, 0.5, 0, 0);
     CHECK_NEAR(p->vicsek_radius, 8, 0, 0);
@@ -479,14 +481,14 @@ static void test_overrides_apply(void)
 {
     const char *good = "# tape\nnshell = 10\n  dmax=1.7 # c\n/* nshell = 3\nnshell = 3 */\n"
                        "#nshell = 4\nxk0 = 20";
-    struct run r = run_text("t", good, "nshell=5, dmax=2.0,c0=-0.3,,random_seed=7");
+    struct run r = run_text("t", good, "nshell=5, dmax=1.9,c0=-0.3,,random_seed=7");
     CHECK_MSG(r.rc == 0 && r.err[0] == '\0', "rc %d: %s", r.rc, r.err);
     CHECK(r.t.p.nshell == 5);
-    CHECK_NEAR(r.t.p.dmax, 2.0, 0, 0);
+    CHECK_NEAR(r.t.p.dmax, 1.9, 0, 0);
     CHECK_NEAR(r.t.p.c0, -0.3, 0, 0);
     CHECK(r.t.p.seed == 7);
     CHECK_NEAR(r.t.p.kappa, 20, 0, 0);
-    const char *want = "# tape\nnshell=5\n  dmax=2.0\n/* nshell = 3\nnshell = 3 */\n#nshell = 4\n"
+    const char *want = "# tape\nnshell=5\n  dmax=1.9\n/* nshell = 3\nnshell = 3 */\n#nshell = 4\n"
                        "xk0 = 20\n#--tape-options added\nc0=-0.3\n#--tape-options added\n"
                        "random_seed=7\n";
     CHECK_MSG(r.t.text && strcmp(r.t.text, want) == 0, "text:\n%s", r.t.text);
@@ -800,6 +802,61 @@ static void test_binding_modes(void)
     run_free(&r);
 }
 
+/* curvature_scheme by name (docs/tape.md), prevent_obtuse 0 or 1 */
+static void test_curvature_schemes(void)
+{
+    static const struct {
+        const char *tape, *override;
+        ts_scheme scheme;
+        bool obtuse;
+    } cases[] = {
+        {"", NULL, TS_SCHEME_COTAN, false},
+        {"curvature_scheme = cotangent\n", NULL, TS_SCHEME_COTAN, false},
+        {"curvature_scheme = cotangent_mixed\n", NULL, TS_SCHEME_COTAN_MIXED, false},
+        {"curvature_scheme = \"julicher\"\nprevent_obtuse = 1\n", NULL, TS_SCHEME_JULICHER, true},
+        {"curvature_scheme = julicher\ncurvature_scheme = cotangent_mixed\n", NULL, TS_SCHEME_COTAN_MIXED, false},
+        {"prevent_obtuse = 1\nprevent_obtuse = 0\n", NULL, TS_SCHEME_COTAN, false},
+        {"curvature_scheme = cotangent\n", "curvature_scheme=julicher", TS_SCHEME_JULICHER, false},
+        {"nshell = 5\n", "prevent_obtuse=1", TS_SCHEME_COTAN, true},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof *cases; i++) {
+        struct run r = run_text("t", cases[i].tape, cases[i].override);
+        CHECK_MSG(r.rc == 0 && r.t.p.scheme == cases[i].scheme && r.t.p.prevent_obtuse == cases[i].obtuse,
+                  "[%s] rc %d scheme %d prevent_obtuse %d: %s", cases[i].tape, r.rc, (int)r.t.p.scheme,
+                  (int)r.t.p.prevent_obtuse, r.err);
+        run_free(&r);
+    }
+    struct run r = run_text("t", "nshell = 5\ncurvature_scheme = meyer\n", NULL);
+    CHECK_MSG(r.rc == 2 && strstr(r.err, "t:2: error: curvature_scheme = meyer is not allowed (allowed values: "
+                                         "cotangent, cotangent_mixed, julicher)"),
+              "%s", r.err);
+    run_free(&r);
+    r = run_text("t", "prevent_obtuse = 2\n", NULL);
+    CHECK_MSG(r.rc == 2 && strstr(r.err, "t:1: error: prevent_obtuse = 2 is not allowed (allowed values: 0, 1)"),
+              "%s", r.err);
+    run_free(&r);
+    r = run_text("t", "curvature_scheme = 1\n", NULL);
+    CHECK_MSG(r.rc == 2 && strstr(r.err, "t:1: error: curvature_scheme"), "%s", r.err);
+    run_free(&r);
+    /* notes where a scheme breaks: dmax >= 2 with the circumcentric area; flips with prevent_obtuse */
+    r = run_text("t", "nshell = 5\ndmax = 2.0\n", NULL);
+    CHECK_MSG(r.rc == 0 && strstr(r.err, "t:2: note: dmax = 2 >= 2 with curvature_scheme = cotangent: ") &&
+                  count(r.err, ": note: ") == 1,
+              "%s", r.err);
+    run_free(&r);
+    static const char *const quiet[] = {"dmax = 1.99\n", "dmax = 2.5\ncurvature_scheme = julicher\n",
+                                        "dmax = 2.5\ncurvature_scheme = cotangent_mixed\n"};
+    for (size_t i = 0; i < sizeof quiet / sizeof *quiet; i++) {
+        r = run_text("t", quiet[i], NULL);
+        CHECK_MSG(r.rc == 0 && r.err[0] == '\0', "[%s] %s", quiet[i], r.err);
+        run_free(&r);
+    }
+    r = run_text("t", "dmax = 2.5\nprevent_obtuse = 1\n", NULL);
+    CHECK_MSG(r.rc == 0 && strstr(r.err, "t:2: note: prevent_obtuse = 1: ") && count(r.err, ": note: ") == 1, "%s",
+              r.err);
+    run_free(&r);
+}
+
 static void test_conversions(void)
 {
     /* conversions on a legacy tape use the names membrane and cmc; the order is kept */
@@ -930,5 +987,5 @@ static void test_scanner_agrees_with_libconfuse(void)
 TEST_MAIN("tape", test_reference_tape, test_field_tape, test_defaults, test_syntax_variants,
           test_all_keys, test_bad_tapes, test_messages_carry_name, test_notes, test_overrides_apply,
           test_overrides_bad, test_unreadable, test_scanner_agrees_with_libconfuse,
-          test_species_tape, test_species_counts, test_binding_modes, test_conversions,
+          test_species_tape, test_species_counts, test_binding_modes, test_curvature_schemes, test_conversions,
           test_sections_agree_with_libconfuse)

@@ -550,7 +550,7 @@ static void statistics_csv(void)
                                "E_pressure,E_stretching,W_active,vertex_attempts,";
     CHECK(strncmp(header, lead, sizeof lead - 1) == 0);
     CHECK(strstr(header, ",vertex_attempts,vertex_accepted,vertex_rej_bond_length,") != NULL);
-    CHECK(strstr(header, ",flip_rej_metropolis,wall_seconds") != NULL);
+    CHECK(strstr(header, ",flip_rej_metropolis,flip_rej_obtuse,wall_seconds") != NULL);
     CHECK(header[hl - 1] != ',');
 
     const char *path = tmp_path("statistics.csv");

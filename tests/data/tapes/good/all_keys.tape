@@ -21,6 +21,8 @@ bond_model = 3
 binding = table
 binding_table = {"cmc:cmc=2.5", "membrane:cmc=0.5"}
 curvature_model = 2
+curvature_scheme = julicher
+prevent_obtuse = 1
 force_model = 17
 vicsek_strength = 0.5
 vicsek_radius = 8
