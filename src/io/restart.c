@@ -8,6 +8,7 @@
 #define _POSIX_C_SOURCE 200809L
 
 #include "restart.h"
+#include "ioerr.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -606,18 +607,7 @@ int ts_restart_meta_add_frame(ts_restart_meta *m, const char *name, long step)
 /* ---------------------------------------------------------------------------------------------
  * Writer */
 
-static void report(FILE *err, const char *path, const char *fmt, ...) TS_PRINTF(3, 4);
-
-static void report(FILE *err, const char *path, const char *fmt, ...)
-{
-    if (!err) return;
-    va_list ap;
-    va_start(ap, fmt);
-    fprintf(err, "%s: error: ", path);
-    vfprintf(err, fmt, ap);
-    fputc('\n', err);
-    va_end(ap);
-}
+#define report ts_io_report
 
 static char *concat(const char *a, const char *b)
 {

@@ -7,6 +7,7 @@
 #define _POSIX_C_SOURCE 200809L
 
 #include "vtu.h"
+#include "ioerr.h"
 
 #include <errno.h>
 #include <inttypes.h>
@@ -40,18 +41,7 @@
 #define TS_PRINTF(a, b)
 #endif
 
-static void report(FILE *err, const char *path, const char *fmt, ...) TS_PRINTF(3, 4);
-
-static void report(FILE *err, const char *path, const char *fmt, ...)
-{
-    if (!err) return;
-    va_list ap;
-    va_start(ap, fmt);
-    fprintf(err, "%s: error: ", path);
-    vfprintf(err, fmt, ap);
-    fputc('\n', err);
-    va_end(ap);
-}
+#define report ts_io_report
 
 static char *copy_string(const char *s)
 {
