@@ -5,7 +5,8 @@
  * vector and (cot(b) |x_a - x_i|^2 + cot(a) |x_b - x_i|^2)/8 to the circumcentric dual area, which is
  * the reference's per-edge sum regrouped. Each triangle caches these contributions for its three
  * corners (v->tcorner), so a vertex's curvature is a sum over its star in ring order, and a vertex move
- * recomputes only the triangles it changes (docs/performance.md). */
+ * recomputes only the triangles it changes (docs/performance.md). The other schemes are in schemes.c
+ * (docs/physics.md, "Curvature schemes"). */
 #include "geometry.h"
 
 #include <string.h>

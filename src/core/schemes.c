@@ -19,7 +19,10 @@
  * sum_edges l theta / 2 (4 pi R on a sphere of radius R); half of each edge goes to each end, so
  * M_i = (1/4) sum_k l_k theta_k, and with the barycentric area A_i = sum_k A_k / 3,
  * C1 + C2 = 2 H_i = 2 M_i / A_i. Stored: area = A_i, curv = A_i (C1 + C2) = (1/2) sum_k l_k theta_k,
- * whose sign comes from the angles themselves.
+ * whose sign comes from the angles themselves. l theta is cached per triangle edge (v->tedge, the
+ * same bits in both triangles of the edge: it is computed from the end with the lower index, and
+ * seen from the other end every factor changes sign exactly); the moves recompute the edges whose
+ * dihedral angle they change (ts_scheme_star_edges, ts_scheme_edge), so a vertex sums cached values.
  *
  * Both: normal = -(sum_k n_k) / |sum_k n_k| (outward, as the REF); with curvature_model 1 or 2,
  * gauss = (2 pi - sum of the corner angles at i) / area, the corner angle being
