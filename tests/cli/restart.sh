@@ -82,7 +82,8 @@ grep -q "'nshell'" "$tmp/err" || fail "forbidden change message does not name ns
 # one run per folder
 "$exe" --tape "$tape" -d "$tmp/lock" -c "nshell=8,mcsweeps=100000,iterations=1,quiet=true" >/dev/null 2>&1 &
 pid=$!
-sleep 0.5
+# the first run writes its pid into .lock once it holds the lock
+i=0; while [ ! -s "$tmp/lock/.lock" ] && [ $i -lt 200 ]; do sleep 0.05; i=$((i + 1)); done
 "$exe" --tape "$tape" -d "$tmp/lock" -c "nshell=8,mcsweeps=100000,iterations=1,quiet=true" >/dev/null 2>"$tmp/err"; rc=$?
 kill -9 $pid 2>/dev/null; wait $pid
 [ $rc -eq 4 ] || fail "second run in the same folder: exit $rc, expected 4"
