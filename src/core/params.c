@@ -48,7 +48,7 @@ void ts_params_defaults(ts_params *p)
     p->nxmax = p->nymax = p->nzmax = 100;
 }
 
-void ts_params_legacy_species(ts_params *p)
+void ts_params_bare_species(ts_params *p)
 {
     ts_species *bare = &p->species[0];
     memset(bare, 0, sizeof *bare);
@@ -57,6 +57,11 @@ void ts_params_legacy_species(ts_params *p)
     bare->kappa = p->kappa;
     bare->adhesion = p->adhesion_strength;
     bare->force_model = p->force_model;
+}
+
+void ts_params_legacy_species(ts_params *p)
+{
+    ts_params_bare_species(p);
 
     ts_species *cmc = &p->species[1];
     memset(cmc, 0, sizeof *cmc);

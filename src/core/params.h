@@ -154,6 +154,9 @@ typedef struct ts_params {
 /* Fill p with the defaults documented in docs/tape.md (the reference's code defaults, adhesion off). */
 void ts_params_defaults(ts_params *p);
 
+/* Set species 0, the bare membrane, from the tape's global keys (xk0, adhesion_strength). */
+void ts_params_bare_species(ts_params *p);
+
 /* Derive p->species[] from the legacy single-species keys: species 0 bare, species 1 CMC. */
 void ts_params_legacy_species(ts_params *p);
 

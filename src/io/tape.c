@@ -1954,13 +1954,7 @@ static void build_species(struct load *ld, const struct scan_result *sr, const b
     const bool have_n = ok[K_NSHELL];
     const long nv = 5L * p->nshell * p->nshell + 2;
 
-    ts_species *bare = &p->species[0];
-    memset(bare, 0, sizeof *bare);
-    snprintf(bare->name, sizeof bare->name, "membrane");
-    bare->type = TS_TYPE_BARE;
-    bare->kappa = p->kappa;
-    bare->adhesion = p->adhesion_strength;
-    bare->force_model = p->force_model;
+    ts_params_bare_species(p);
     p->species_count[0] = 0;
 
     int ns = 1;
@@ -1985,7 +1979,7 @@ static void build_species(struct load *ld, const struct scan_result *sr, const b
             error_line(ld, s->title_line,
                        "species name '%s' is not allowed: a name is a letter or '_' followed by "
                        "letters, digits, '_', '-' or '.', at most %zu characters",
-                       name, sizeof bare->name - 1);
+                       name, sizeof p->species[0].name - 1);
             name_ok = false;
         } else if (strcmp(name, "membrane") == 0) {
             error_line(ld, s->title_line,
