@@ -1,5 +1,5 @@
 # Default tape of trisurf: the field's sample tape (trisurf-ng fb86a41) with a short run
-# (50 snapshots of 200 sweeps, about 10 s at nshell 10). Every key is described in docs/tape.md.
+# (50 snapshots of 200 sweeps, a few seconds at nshell 10). Every key is described in docs/tape.md.
 ####### Vesicle definitions ###########
 # nshell is a number of divisions of dipyramid
 nshell=10
