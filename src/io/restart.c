@@ -28,11 +28,7 @@
 #include "mesh.h"
 #include "ts_version.h"
 
-#if defined(__GNUC__)
-#define TS_PRINTF(a, b) __attribute__((format(printf, a, b)))
-#else
-#define TS_PRINTF(a, b)
-#endif
+#define TS_PRINTF TS_IO_PRINTF
 
 static const uint8_t MAGIC[8] = {'T', 'S', 'R', 'E', 'S', 'T', 'R', 'T'};
 #define HEADER_SIZE 20u /* magic, version, byte-order mark, header CRC */

@@ -8,6 +8,7 @@
 #define _POSIX_C_SOURCE 200809L
 
 #include "restore_vtu.h"
+#include "ioerr.h"
 
 #include <errno.h>
 #include <math.h>
@@ -23,11 +24,7 @@
 #include "spatial.h"
 #include "vtu.h"
 
-#if defined(__GNUC__)
-#define TS_PRINTF(a, b) __attribute__((format(printf, a, b)))
-#else
-#define TS_PRINTF(a, b)
-#endif
+#define TS_PRINTF TS_IO_PRINTF
 
 /* Internal: an optional array or element that the file does not have. */
 #define ABSENT 2

@@ -21,6 +21,7 @@
 #define _POSIX_C_SOURCE 200809L
 
 #include "tape.h"
+#include "ioerr.h"
 
 #include <confuse.h>
 #include <errno.h>
@@ -33,11 +34,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#if defined(__GNUC__)
-#define TS_PRINTF(f, a) __attribute__((format(printf, f, a)))
-#else
-#define TS_PRINTF(f, a)
-#endif
+#define TS_PRINTF TS_IO_PRINTF
 
 /* ------------------------------------------------------------------------------------------------
  * Key table

@@ -35,11 +35,7 @@
 #define VTU_SAMPLE 4096u
 #define VTU_STORE_RATIO 0.9
 
-#if defined(__GNUC__)
-#define TS_PRINTF(a, b) __attribute__((format(printf, a, b)))
-#else
-#define TS_PRINTF(a, b)
-#endif
+#define TS_PRINTF TS_IO_PRINTF
 
 #define report ts_io_report
 
