@@ -18,8 +18,11 @@ set(TS_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes -Wmissing-
 if(TS_WERROR)
   list(APPEND TS_WARNINGS -Werror)
 endif()
-# Bit reproducibility: no fused multiply-add contraction, never -ffast-math.
-add_compile_options(${TS_WARNINGS} -ffp-contract=off)
+# Bit reproducibility, never -ffast-math. -ffp-contract=off: no fused multiply-add, so results do not
+# depend on the target's FMA units.
+# -fno-math-errno: sqrt and friends need not set errno (nothing reads it), so sqrt is one
+# instruction; results, NaN and infinity handling are unchanged (unlike -ffast-math).
+add_compile_options(${TS_WARNINGS} -ffp-contract=off -fno-math-errno)
 if(CMAKE_BUILD_TYPE STREQUAL "RelWithDebInfo")
   string(REPLACE "-O2" "-O3" CMAKE_C_FLAGS_RELWITHDEBINFO "${CMAKE_C_FLAGS_RELWITHDEBINFO}")
 endif()

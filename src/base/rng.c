@@ -5,21 +5,21 @@
 #include <stdlib.h>
 #include <string.h>
 
-struct ts_rng {
-    gsl_rng *g;
-};
-
 ts_rng *ts_rng_create(uint64_t seed)
 {
+    /* The inline draws step GSL's state directly; refuse a GSL whose mt19937 state differs. */
+    if (gsl_rng_mt19937->size != sizeof(ts_mt_state)) return NULL;
     ts_rng *r = malloc(sizeof *r);
     if (!r) return NULL;
-    r->g = gsl_rng_alloc(gsl_rng_mt19937);
-    if (!r->g) {
+    gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
+    if (!g) {
         free(r);
         return NULL;
     }
     /* gsl_rng_set takes an unsigned long; fold the high word in so 64-bit seeds stay distinct. */
-    gsl_rng_set(r->g, (unsigned long)(seed ^ (seed >> 32)));
+    gsl_rng_set(g, (unsigned long)(seed ^ (seed >> 32)));
+    r->g = g;
+    r->s = gsl_rng_state(g);
     return r;
 }
 
@@ -30,19 +30,33 @@ void ts_rng_destroy(ts_rng *r)
     free(r);
 }
 
-double ts_rng_uniform(ts_rng *r) { return gsl_rng_uniform(r->g); }
+/* y is the top bit of word a and the low 31 bits of word b; the new word is m ^ (y >> 1), xored
+ * with the twist constant when y is odd. */
+static inline unsigned long twist(unsigned long a, unsigned long b, unsigned long m)
+{
+    unsigned long y = (a & 0x80000000ul) | (b & 0x7ffffffful);
+    return m ^ (y >> 1) ^ ((y & 1ul) ? 0x9908b0dful : 0ul);
+}
 
-uint32_t ts_rng_uniform_int(ts_rng *r, uint32_t n) { return (uint32_t)gsl_rng_uniform_int(r->g, n); }
+void ts_rng_refill(ts_mt_state *s)
+{
+    unsigned long *mt = s->mt;
+    int k = 0;
+    for (; k < TS_MT_N - TS_MT_M; k++) mt[k] = twist(mt[k], mt[k + 1], mt[k + TS_MT_M]);
+    for (; k < TS_MT_N - 1; k++) mt[k] = twist(mt[k], mt[k + 1], mt[k + TS_MT_M - TS_MT_N]);
+    mt[TS_MT_N - 1] = twist(mt[TS_MT_N - 1], mt[0], mt[TS_MT_M - 1]);
+    s->mti = 0;
+}
 
-const char *ts_rng_name(const ts_rng *r) { return gsl_rng_name(r->g); }
+const char *ts_rng_name(const ts_rng *r) { return gsl_rng_name((const gsl_rng *)r->g); }
 
-size_t ts_rng_state_size(const ts_rng *r) { return gsl_rng_size(r->g); }
+size_t ts_rng_state_size(const ts_rng *r) { return gsl_rng_size((const gsl_rng *)r->g); }
 
-const void *ts_rng_state(const ts_rng *r) { return gsl_rng_state(r->g); }
+const void *ts_rng_state(const ts_rng *r) { return r->s; }
 
 int ts_rng_set_state(ts_rng *r, const void *state, size_t size)
 {
-    if (size != gsl_rng_size(r->g)) return -1;
-    memcpy(gsl_rng_state(r->g), state, size);
+    if (size != ts_rng_state_size(r)) return -1;
+    memcpy(r->s, state, size);
     return 0;
 }

@@ -9,18 +9,6 @@
 #include "geometry.h"
 #include "schemes.h"
 
-double ts_energy_bending(const ts_vesicle *v, int32_t i)
-{
-    double a = v->area[i];
-    double d = v->curv[i] / a - v->c0[i];
-    double e = 0.5 * v->kappa[i] * d * d * a;
-    /* Excess Gaussian modulus, CMC only (reference §3.1, models 1 and 2). */
-    if ((v->p.curvature_model == 1 || v->p.curvature_model == 2) && (v->type[i] & TS_TYPE_ANISOTROPIC) &&
-        v->kappa2[i] != 0.0)
-        e += v->kappa2[i] * v->gauss[i] * a;
-    return e;
-}
-
 /* Distance of x from the substrate surface (signed: > 0 outside) for the sphere and cylinder models. */
 static double substrate_distance(const ts_params *p, const double x[3])
 {

@@ -15,8 +15,19 @@ typedef struct ts_energy {
     double total;
 } ts_energy;
 
-/* Bending energy of vertex i from its cached curvature (call after ts_geom_vertex). */
-double ts_energy_bending(const ts_vesicle *v, int32_t i);
+/* Bending energy of vertex i from its cached curvature (call after ts_geom_vertex). Inline: the
+ * vertex move calls it for the moved vertex and each ring neighbour. */
+static inline double ts_energy_bending(const ts_vesicle *v, int32_t i)
+{
+    double a = v->area[i];
+    double d = v->curv[i] / a - v->c0[i];
+    double e = 0.5 * v->kappa[i] * d * d * a;
+    /* Excess Gaussian modulus, CMC only (reference §3.1, models 1 and 2). */
+    if ((v->p.curvature_model == 1 || v->p.curvature_model == 2) && (v->type[i] & TS_TYPE_ANISOTROPIC) &&
+        v->kappa2[i] != 0.0)
+        e += v->kappa2[i] * v->gauss[i] * a;
+    return e;
+}
 
 /* Binding energy of a bond between vertices a and b (bond_model 0 or 1). */
 double ts_energy_binding(const ts_vesicle *v, int32_t a, int32_t b);

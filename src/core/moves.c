@@ -215,18 +215,18 @@ static ts_move_result vertex_eval_cotan(ts_vesicle *v, int32_t i, const double d
         const int32_t *sk = m->star[k];
         const uint8_t *ck = v->scorner[k];
         const int qb = ts_mesh_ring_index(m, k, i), qa = qb > 0 ? qb - 1 : nk - 1;
-        const double *hr[TS_MAX_VALENCE], *nr[TS_MAX_VALENCE];
-        for (int q = 0; q < nk; q++) {
-            hr[q] = v->tcorner[sk[q]][ck[q]];
-            nr[q] = v->tnormal[sk[q]];
-        }
-        hr[qa] = rows[j][next3[ci[j]]];
-        nr[qa] = tg[j].normal;
-        hr[qb] = rows[jm][prev3[ci[jm]]];
-        nr[qb] = tg[jm].normal;
+        const double *ha = rows[j][next3[ci[j]]], *na = tg[j].normal;
+        const double *hb = rows[jm][prev3[ci[jm]]], *nb = tg[jm].normal;
         ts_star_acc acc;
         ts_star_acc_init(&acc);
-        for (int q = 0; q < nk; q++) ts_star_acc_add(&acc, hr[q], nr[q]);
+        for (int q = 0; q < nk; q++) { /* selects, not branches: qa and qb are anywhere in the ring */
+            const double *hq = v->tcorner[sk[q]][ck[q]], *nq = v->tnormal[sk[q]];
+            hq = q == qa ? ha : hq;
+            nq = q == qa ? na : nq;
+            hq = q == qb ? hb : hq;
+            nq = q == qb ? nb : nq;
+            ts_star_acc_add(&acc, hq, nq);
+        }
         double h[3], area, angles = 0;
         ts_star_acc_get(&acc, h, &area, nsum[j + 1]);
         if (angles_on) {

@@ -1034,20 +1034,15 @@ static int scan(const rd *r, const uint8_t *b, size_t n, sect *S)
     return TS_RESTART_OK;
 }
 
-/* The mt19937 state of GSL (gsl/rng/mt.c): 624 words of 32 significant bits and a position in
- * [0, 624]. A state outside that would make GSL read out of bounds or return numbers >= 1. */
-typedef struct mt_mirror {
-    unsigned long mt[624];
-    int mti;
-} mt_mirror;
-
+/* The mt19937 state (ts_mt_state, GSL's layout): 624 words of 32 significant bits and a position in
+ * [0, 624]. A state outside that would make the draws read out of bounds or return numbers >= 1. */
 static const char *check_rng_state(const char *name, const uint8_t *state, size_t size)
 {
-    if (strcmp(name, "mt19937") != 0 || size != sizeof(mt_mirror)) return NULL;
-    mt_mirror s;
+    if (strcmp(name, "mt19937") != 0 || size != sizeof(ts_mt_state)) return NULL;
+    ts_mt_state s;
     memcpy(&s, state, sizeof s);
-    if (s.mti < 0 || s.mti > 624) return "position out of range";
-    for (int k = 0; k < 624; k++)
+    if (s.mti < 0 || s.mti > TS_MT_N) return "position out of range";
+    for (int k = 0; k < TS_MT_N; k++)
         if (s.mt[k] > 0xffffffffUL) return "word out of range";
     return NULL;
 }
