@@ -90,13 +90,99 @@ static void s_adhesion(ts_params *p, int32_t nv)
     p->z_adhesion = -p->nshell * z0 - 0.1;
 }
 
-static const scenario scenarios[] = {
-    {"passive", s_passive},
-    {"active", s_active},
-    {"vicsek", s_vicsek},
-    {"adhesion", s_adhesion},
+/* ---- "A tape pays only for the physics it switches on" (issue 6): the `features` group -------- */
+
+/* Every optional term configured with non-default values but switched off, as a tape that keeps a
+ * feature's keys and sets its switch to 0: pressure, stretching, area and volume constraints,
+ * adhesion, the Gaussian modulus, obtuse-triangle rejection, force balance, and CMC settings with
+ * no CMC. Its cost and its trajectory must be those of `passive`. */
+static void s_off_all(ts_params *p, int32_t nv)
+{
+    s_passive(p, nv);
+    p->pressure_on = false;
+    p->pressure = 0.5;
+    p->stretch_on = false;
+    p->xkA0 = 1.0;
+    p->constarea = 0;
+    p->constvol = 0;
+    p->adhesion_on = false;
+    p->adhesion_model = TS_ADH_STEP;
+    p->adhesion_strength = 0.25;
+    p->adhesion_cutoff = 1.0;
+    p->z_adhesion = -10.0;
+    p->curvature_model = 0;
+    p->prevent_obtuse = false;
+    p->force_balance_z = false;
+    p->c0 = 1.0; /* CMC settings, but ncmc = 0 */
+    p->w = 1.0;
+    p->f = 1.0;
+    p->force_model = TS_FORCE_VICSEK;
+    p->vicsek_strength = 0.5;
+    p->vicsek_radius = 30.0;
+}
+
+/* One feature on at a time, on the passive membrane, to show what each one costs. */
+static void s_on_pressure(ts_params *p, int32_t nv)
+{
+    s_passive(p, nv);
+    p->pressure_on = true;
+    p->pressure = 0.5;
+}
+
+static void s_on_stretch(ts_params *p, int32_t nv)
+{
+    s_passive(p, nv);
+    p->stretch_on = true;
+    p->xkA0 = 1.0;
+}
+
+static void s_on_constarea(ts_params *p, int32_t nv)
+{
+    s_passive(p, nv);
+    p->constarea = 2;
+}
+
+static void s_on_obtuse(ts_params *p, int32_t nv)
+{
+    s_passive(p, nv);
+    p->prevent_obtuse = true;
+}
+
+/* CMC that bind and curve but exert no force (f = 0): the force code must not run. */
+static void s_on_cmc_passive(ts_params *p, int32_t nv)
+{
+    s_active(p, nv);
+    p->f = 0.0;
+}
+
+typedef struct scenario_def {
+    scenario sc;
+    bool feature; /* in the `features` group, run only when asked for */
+} scenario_def;
+
+static const scenario_def scenarios[] = {
+    {{"passive", s_passive}, false},
+    {{"active", s_active}, false},
+    {{"vicsek", s_vicsek}, false},
+    {{"adhesion", s_adhesion}, false},
+    {{"off-all", s_off_all}, true},
+    {{"on-pressure", s_on_pressure}, true},
+    {{"on-stretch", s_on_stretch}, true},
+    {{"on-constarea", s_on_constarea}, true},
+    {{"on-obtuse", s_on_obtuse}, true},
+    {{"on-cmc-passive", s_on_cmc_passive}, true},
 };
 #define NSCENARIOS ((int)(sizeof scenarios / sizeof scenarios[0]))
+
+/* Is scenario s selected by --scenario (NULL: the main four; "features": passive and the group;
+ * "all": every scenario)? */
+static bool selected(const char *want, int s)
+{
+    if (!want) return !scenarios[s].feature;
+    if (!strcmp(want, "all")) return true;
+    if (!strcmp(want, "features")) return scenarios[s].feature || !strcmp(scenarios[s].sc.name, "passive");
+    return !strcmp(want, scenarios[s].sc.name);
+}
 
 static const char *const result_names[TS_REJ_COUNT] = {
     "accepted", "bond_length", "self_avoid", "floor", "topology",
@@ -226,13 +312,15 @@ static void usage(FILE *f)
 {
     fprintf(f,
             "usage: ts_bench [options]\n"
-            "  --scenario NAME   passive, active, vicsek or adhesion (default: all)\n"
+            "  --scenario NAME   passive, active, vicsek or adhesion (default: these four); or\n"
+            "                    features: passive, off-all and on-pressure, on-stretch, on-constarea,\n"
+            "                    on-obtuse, on-cmc-passive (what a switched-off feature costs); all; or one name\n"
             "  --nshell N        mesh size, N = 5 nshell^2 + 2 (default: 10, 20, 30 and 100)\n"
             "  --reps R          timed repetitions per case (default 5, at most %d)\n"
             "  --sweeps S        sweeps per repetition (default: ceil(1e6 / N))\n"
             "  --warmup W        warm-up sweeps (default: max(100, sweeps per repetition))\n"
             "  --seed S          random seed (default 1)\n"
-            "  --smoke           a few sweeps at nshell 3 for every scenario (ctest bench.smoke)\n"
+            "  --smoke           a few sweeps at nshell 3 for every scenario, features too (ctest bench.smoke)\n"
             "  --no-fork         run all cases in this process (peak_rss_kb is then cumulative)\n"
             "  --no-header       do not print the CSV header\n"
             "  --wall            time with the wall clock (default: this thread's CPU time)\n"
@@ -272,13 +360,14 @@ int main(int argc, char **argv)
         o.sweeps = 5;
         o.warmup = 5;
         o.fork_cases = false;
+        if (!o.scenario) o.scenario = "all";
     }
     if (o.reps < 1 || o.reps > MAX_REPS || (o.nshell != 0 && o.nshell < 1)) {
         fprintf(stderr, "ts_bench: bad --reps or --nshell\n");
         return 2;
     }
     int nsc = 0;
-    for (int s = 0; s < NSCENARIOS; s++) nsc += !o.scenario || !strcmp(o.scenario, scenarios[s].name);
+    for (int s = 0; s < NSCENARIOS; s++) nsc += selected(o.scenario, s);
     if (nsc == 0) {
         fprintf(stderr, "ts_bench: unknown scenario '%s'\n", o.scenario);
         return 2;
@@ -303,7 +392,7 @@ int main(int argc, char **argv)
     for (int z = 0; z < 4; z++) {
         int nshell = o.nshell ? o.nshell : sizes[z];
         for (int s = 0; s < NSCENARIOS; s++)
-            if (!o.scenario || !strcmp(o.scenario, scenarios[s].name)) rc |= dispatch(&o, &scenarios[s], nshell, out);
+            if (selected(o.scenario, s)) rc |= dispatch(&o, &scenarios[s].sc, nshell, out);
         if (o.nshell) break;
     }
     if (out != stdout) fclose(out);

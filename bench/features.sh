@@ -1,0 +1,40 @@
+#!/bin/sh
+# SPDX-License-Identifier: GPL-3.0-or-later
+# "A tape pays only for the physics it switches on" (issue 6, docs/performance.md):
+#   bench/features.sh [nshell]      (default nshell 20)
+# Builds ts_bench (Release, as bench/run.sh) and writes bench/results/<machine>/features.csv: for
+# passive, off-all (every optional term configured but switched off) and each on-* scenario, the
+# sweeps/s of ts_bench and, when valgrind is installed, the exact number of instructions executed
+# in ts_sweep per vertex per sweep (callgrind; 60 warm-up + 60 timed sweeps from the same seed), a
+# count that does not depend on the machine's load.
+set -eu
+cd "$(dirname "$0")/.."
+BUILD=${BUILD:-build-bench}
+NSHELL=${1:-20}
+cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Release -DTS_BUILD_BENCHMARKS=ON >/dev/null
+cmake --build "$BUILD" -j "$(getconf _NPROCESSORS_ONLN 2>/dev/null || echo 2)" --target ts_bench >/dev/null
+TB=$BUILD/bench/ts_bench
+
+model=$(sed -n 's/^model name[[:space:]]*:[[:space:]]*//p' /proc/cpuinfo 2>/dev/null | head -n 1)
+[ -n "$model" ] || model=unknown-cpu
+cores=$(getconf _NPROCESSORS_ONLN 2>/dev/null || echo 1)
+machine=${MACHINE:-$(printf '%s-%s-%sc' "$(uname -m)" "$model" "$cores" | tr -cs 'A-Za-z0-9_.-' '-' | sed 's/-*$//')}
+out=bench/results/$machine
+mkdir -p "$out"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+
+"$TB" --scenario features --nshell "$NSHELL" >"$tmp/timing.csv"
+nv=$((5 * NSHELL * NSHELL + 2))
+echo "scenario,nshell,N,sweeps_per_s_median,ns_per_vertex_sweep,vertex_acceptance,flip_acceptance,instructions,instructions_per_vertex_sweep" >"$out/features.csv"
+tail -n +2 "$tmp/timing.csv" | while IFS=, read -r sc ns n _ _ med _ _ nsv va fa _; do
+  ir= irv=
+  if command -v valgrind >/dev/null 2>&1; then
+    valgrind --tool=callgrind --toggle-collect=ts_sweep --callgrind-out-file="$tmp/cg.out" \
+      "$TB" --scenario "$sc" --nshell "$NSHELL" --reps 1 --sweeps 60 --warmup 60 --no-fork >/dev/null 2>&1
+    ir=$(sed -n 's/^summary: *//p' "$tmp/cg.out" | head -n 1)
+    irv=$(awk -v i="$ir" -v n="$nv" 'BEGIN { printf "%.2f", i / (120 * n) }')
+  fi
+  echo "$sc,$ns,$n,$med,$nsv,$va,$fa,$ir,$irv" >>"$out/features.csv"
+done
+cat "$out/features.csv"
