@@ -13,6 +13,7 @@ option(TS_WERROR "Treat compiler warnings as errors" OFF)
 option(TS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(TS_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
 option(TS_BUILD_BENCHMARKS "Build the benchmark program bench/ts_bench" OFF)
+option(TS_MULTIVERSION "Compile the move kernels for AVX2 too, chosen at load time (same results)" ON)
 
 set(TS_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes -Wmissing-prototypes)
 if(TS_WERROR)
@@ -23,6 +24,9 @@ endif()
 # -fno-math-errno: sqrt and friends need not set errno (nothing reads it), so sqrt is one
 # instruction; results, NaN and infinity handling are unchanged (unlike -ffast-math).
 add_compile_options(${TS_WARNINGS} -ffp-contract=off -fno-math-errno)
+if(TS_MULTIVERSION)
+  add_compile_definitions(TS_MULTIVERSION)
+endif()
 if(CMAKE_BUILD_TYPE STREQUAL "RelWithDebInfo")
   string(REPLACE "-O2" "-O3" CMAKE_C_FLAGS_RELWITHDEBINFO "${CMAKE_C_FLAGS_RELWITHDEBINFO}")
 endif()

@@ -20,6 +20,7 @@
 #include "geometry.h"
 #include "rng.h"
 #include "schemes.h"
+#include "target.h"
 
 typedef struct vtx_backup {
     double area, curv, gauss, normal[3], ebend;
@@ -157,7 +158,7 @@ static inline ts_move_result vertex_decide(ts_vesicle *v, int32_t i, const doubl
 
 /* Fast path, cotangent scheme. The vertex is at its trial position; returns the outcome and leaves
  * the caches accepted or restored (the caller restores the position). */
-static ts_move_result vertex_eval_cotan(ts_vesicle *v, int32_t i, const double dx[3], const double xn[3],
+TS_HOT static ts_move_result vertex_eval_cotan(ts_vesicle *v, int32_t i, const double dx[3], const double xn[3],
                                         ts_rng *rng, double u_fixed, ts_move_info *info)
 {
     static const int next3[3] = {1, 2, 0}, prev3[3] = {2, 0, 1};
@@ -324,7 +325,7 @@ static ts_move_result vertex_eval_reference(ts_vesicle *v, int32_t i, const doub
     return TS_MOVE_ACCEPTED;
 }
 
-static ts_move_result vertex_move(ts_vesicle *v, int32_t i, const double dx[3], ts_rng *rng,
+TS_HOT static ts_move_result vertex_move(ts_vesicle *v, int32_t i, const double dx[3], ts_rng *rng,
                                   double u_fixed, ts_move_info *info)
 {
     v->count.vertex_attempts++;
@@ -533,7 +534,7 @@ static void flip_edges(ts_vesicle *v, int32_t a, int32_t c, const int32_t quad[4
     ts_scheme_edge(v, kp, it);
 }
 
-static ts_move_result flip(ts_vesicle *v, int32_t b, ts_rng *rng, double u_fixed, ts_move_info *info)
+TS_HOT static ts_move_result flip(ts_vesicle *v, int32_t b, ts_rng *rng, double u_fixed, ts_move_info *info)
 {
     ts_mesh *m = &v->m;
     const ts_params *p = &v->p;
