@@ -78,7 +78,10 @@ static int is_output_name(const char *name, const ts_cli *c)
 {
     size_t n = strlen(name);
     if (strcmp(name, c->pvd) == 0 || strcmp(name, "statistics.csv") == 0) return 1;
-    if (strncmp(name, c->dump, strlen(c->dump)) == 0) return 1; /* dump.bin, dump.bin.prev */
+    /* dump.bin and dump.bin.prev; not dump.bin.tmp, the partial write of a run killed before its
+     * first restart file was complete (the next write replaces it) */
+    size_t d = strlen(c->dump);
+    if (strncmp(name, c->dump, d) == 0 && (name[d] == '\0' || strcmp(name + d, ".prev") == 0)) return 1;
     return strncmp(name, "timestep_", 9) == 0 && n > 4 && strcmp(name + n - 4, ".vtu") == 0;
 }
 
@@ -394,12 +397,13 @@ static int run(const ts_cli *cli, ts_tape *tape)
         goto out;
     }
 
+    /* A fresh run writes its restart file at once and before any other output, so that a kill at any
+     * moment leaves either nothing or a state to continue from (never outputs without dump.bin). */
+    if (!continuing && (status = checkpoint_write(dump_path, &v, rng, &meta, 0, 0, &v.count)) != 0) goto out;
     if (v.p.iterations > 0 && ts_stats_open(&stats, stats_path, continuing, stderr) != 0) {
         status = TS_EXIT_IO;
         goto out;
     }
-    /* a fresh run writes its restart file at once, so an early kill leaves a state to continue from */
-    if (!continuing && (status = checkpoint_write(dump_path, &v, rng, &meta, 0, 0, &v.count)) != 0) goto out;
     install_signals();
 
     const bool progress = !quiet && isatty(STDERR_FILENO);

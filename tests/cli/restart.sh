@@ -89,6 +89,16 @@ kill -9 $pid 2>/dev/null; wait $pid
 [ $rc -eq 4 ] || fail "second run in the same folder: exit $rc, expected 4"
 grep -q 'another trisurf' "$tmp/err" || fail "lock message: $(cat "$tmp/err")"
 
+# a run killed while writing its first restart file leaves only dump.bin.tmp: the next run starts
+# afresh (no outputs yet) instead of refusing, and ends like a run in an empty folder
+d="$tmp/first-write"; mkdir -p "$d"
+printf 'partial' >"$d/dump.bin.tmp"
+"$exe" --tape "$tape" -d "$d" -c "nshell=3,mcsweeps=5,iterations=2,quiet=true,random_seed=9,number_of_vertices_with_c0=5" >/dev/null 2>"$tmp/err" ||
+    fail "run after a partial first restart file: $(cat "$tmp/err")"
+"$exe" --tape "$tape" -d "$tmp/first-clean" -c "nshell=3,mcsweeps=5,iterations=2,quiet=true,random_seed=9,number_of_vertices_with_c0=5" >/dev/null 2>&1 || fail "clean small run"
+cmp -s "$d/dump.bin" "$tmp/first-clean/dump.bin" || fail "run after a partial first restart file differs from a clean one"
+[ ! -e "$d/dump.bin.tmp" ] || fail "dump.bin.tmp left behind"
+
 # a corrupt restart file is refused with exit 3 and a message, not a crash
 d="$tmp/corrupt"
 "$exe" --tape "$tape" -d "$d" -c "nshell=3,mcsweeps=5,iterations=2,quiet=true,number_of_vertices_with_c0=5" >/dev/null 2>&1 || fail "small run"
