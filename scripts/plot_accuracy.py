@@ -4,8 +4,8 @@
 
 Reads validation/results/*.csv and writes docs/figures/*.png:
 
-  accuracy_energy_vs_cpu.png  sphere bending-energy error and recovered-kappa error against CPU time
-                              per sweep, one curve per scheme (and mesh kind) over nshell
+  accuracy_energy_vs_cpu.png  sphere bending-energy error and recovered kappa against CPU time per
+                              sweep: one curve per scheme (and mesh kind, or input kappa) over nshell
   accuracy_convergence.png    sphere and torus errors against the number of vertices
   kappa_spectrum.png          the measured fluctuation spectrum against Milner-Safran
   failure_map.png             only if validation/results/failure_map.csv exists (format: see
@@ -86,8 +86,11 @@ def plot_energy_vs_cpu(sphere, kappa, colours, out):
 
     ax = axes[1]
     drawn = False
+    # colour: scheme; marker: kappa (the same for every scheme); one curve over nshell per pair
+    kmarker = dict(zip(sorted({num(r, "kappa_true") for r in kappa}), "oDsv^<>p"))
     for s, col in colours.items():
-        for kt, mk in zip(sorted({num(r, "kappa_true") for r in kappa if r["scheme"] == s}), "oDsv^"):
+        for kt in sorted({num(r, "kappa_true") for r in kappa if r["scheme"] == s}):
+            mk = kmarker.get(kt, "x")
             rows = sorted((r for r in kappa if r["scheme"] == s and num(r, "kappa_true") == kt),
                           key=lambda r: num(r, "nshell"))
             xs = [num(r, "cpu_s_per_sweep") for r in rows]
@@ -104,7 +107,7 @@ def plot_energy_vs_cpu(sphere, kappa, colours, out):
     ax.set_xscale("log")
     ax.set_xlabel("CPU time per sweep [s]")
     ax.set_ylabel("kappa_fit / kappa (Milner-Safran fit, block errors)")
-    ax.set_title("Recovered bending modulus (labels: nshell)")
+    ax.set_title("Recovered bending modulus (marker: kappa, labels: nshell)")
     ax.grid(True, which="both", alpha=0.3)
     if drawn:
         ax.legend(fontsize=8)

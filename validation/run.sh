@@ -3,7 +3,7 @@
 # Regenerate every validation CSV (validation/results/) and every chart (docs/figures/) of
 # docs/accuracy.md and docs/validation.md with the settings documented there.
 #
-#   validation/run.sh            full run (about 16 minutes on 2 cores; see docs/accuracy.md)
+#   validation/run.sh            full run (about 28 minutes on 2 idle cores; see docs/accuracy.md)
 #   validation/run.sh --quick    smoke test: short runs, CSV and PNG under $BUILD/validation-quick/
 #                                (the committed results are left alone)
 #   validation/run.sh --plot     only redraw the charts from the committed CSV files
@@ -56,21 +56,34 @@ echo "run.sh: sphere, cylinder, synthetic"
 "$TV" cylinder --out "$RES/cylinder.csv" 2>"$LOG/cylinder.log"
 "$TV" synthetic --out "$RES/synthetic.csv" 2>"$LOG/synthetic.log"
 
-# kappa: kappa = 10 and 20 at nshell 10 (the committed measurement), and kappa = 20 at nshell 8 and
-# 14 for the accuracy-against-cost curve; one CSV each, merged below. Two lanes of about equal length
-# run side by side when JOBS >= 2 (CPU time per sweep is process CPU time, so the lanes do not
-# inflate it much).
+# kappa: every scheme of validation/schemes.c at kappa = 10 and 20, nshell 10 (the committed
+# measurement), and the REF cotangent scheme at kappa = 20, nshell 8 and 14 for its
+# accuracy-against-cost curve; one CSV per run, merged below in scheme order (each scheme's nshell-10
+# rows, kappa 10 then 20, then cotangent's nshell 8 and 14). Two lanes of about equal length run side
+# by side when JOBS >= 2: the cotangent nshell 14 and 8 runs and the 2nd, 4th, ... scheme on one; the
+# 1st, 3rd, ... scheme and the estimator on the other (CPU time per sweep is process CPU time, so the
+# lanes do not inflate it much).
+SCHEMES=$("$TV" schemes)
 tmp=$RES/.kappa
 rm -rf "$tmp"
 mkdir -p "$tmp"
-kappa_run() { # kappa nshell
-  "$TV" kappa --kappa "$1" --nshell "$2" --equil "$KEQ" --sweeps "$KSW" \
-      --out "$tmp/k$1-n$2.csv" --spectrum "$tmp/s$1-n$2.csv" 2>"$tmp/k$1-n$2.log"
+kappa_run() { # scheme kappa nshell
+  "$TV" kappa --scheme "$1" --kappa "$2" --nshell "$3" --equil "$KEQ" --sweeps "$KSW" \
+      --out "$tmp/k-$1-$2-n$3.csv" --spectrum "$tmp/s-$1-$2-n$3.csv" 2>"$tmp/k-$1-$2-n$3.log"
 }
-lane_a() { kappa_run 20 14 && kappa_run 20 8; }
-lane_b() { kappa_run 10 10 && kappa_run 20 10 &&
+schemes_n10() { # parity: kappa 10 and 20 at nshell 10 for the 1st, 3rd, ... (1) or 2nd, 4th, ... (0) scheme
+  i=0
+  for s in $SCHEMES; do
+    i=$((i + 1))
+    [ $((i % 2)) -eq "$1" ] || continue
+    kappa_run "$s" 10 10 && kappa_run "$s" 20 10 || return 1
+  done
+}
+lane_a() { kappa_run cotangent 20 14 && kappa_run cotangent 20 8 && schemes_n10 0; }
+lane_b() { schemes_n10 1 &&
            "$TV" estimator --sweeps "$NEST" --out "$RES/estimator.csv" 2>"$LOG/estimator.log"; }
-echo "run.sh: kappa (4 runs) and estimator"
+nk=$(( $(echo $SCHEMES | wc -w) * 2 + 2 ))
+echo "run.sh: kappa ($nk runs) and estimator"
 if [ "$JOBS" -ge 2 ]; then
   lane_a & pa=$!
   lane_b & pb=$!
@@ -88,8 +101,14 @@ merge() { # merge CSV files with one header
     if [ $first = 1 ]; then cat "$f"; first=0; else tail -n +2 "$f"; fi
   done
 }
-merge "$tmp"/k10-n10.csv "$tmp"/k20-n10.csv "$tmp"/k20-n8.csv "$tmp"/k20-n14.csv >"$RES/kappa.csv"
-merge "$tmp"/s10-n10.csv "$tmp"/s20-n10.csv "$tmp"/s20-n8.csv "$tmp"/s20-n14.csv >"$RES/kappa_spectrum.csv"
+runs() { # prefix (k: kappa.csv, s: kappa_spectrum.csv): the run files in the order of the merged file
+  for s in $SCHEMES; do
+    echo "$1-$s-10-n10.csv $1-$s-20-n10.csv"
+    if [ "$s" = cotangent ]; then echo "$1-$s-20-n8.csv $1-$s-20-n14.csv"; fi
+  done
+}
+(cd "$tmp" && merge $(runs k)) >"$RES/kappa.csv"
+(cd "$tmp" && merge $(runs s)) >"$RES/kappa_spectrum.csv"
 cat "$tmp"/*.log >"$LOG/kappa.log"
 rm -rf "$tmp"
 

@@ -56,6 +56,7 @@ static void usage(FILE *f)
             "  equilibrium  two replicas: energy distributions (KS) and acceptance rates over time\n"
             "  failmap      failure map: short runs over kappa, c0, stepsize, dmax and large f; mesh\n"
             "               quality, non-finite rejections, sphere-energy error, active work\n"
+            "  schemes      print the names of the schemes in validation/schemes.c, one a line\n"
             "options:\n"
             "  --scheme NAME    one scheme (default: every scheme in validation/schemes.c)\n"
             "  --nshell N[,N]   mesh size(s) (sphere default 5,8,10,15,20,30,40,60; kappa 10;\n"
@@ -789,7 +790,11 @@ int main(int argc, char **argv)
     else if (!strcmp(o.cmd, "estimator")) rc = cmd_estimator(&o, out);
     else if (!strcmp(o.cmd, "kappa")) rc = cmd_kappa(&o, out);
     else if (!strcmp(o.cmd, "equilibrium")) rc = cmd_equilibrium(&o, out);
-    else if (!strcmp(o.cmd, "failmap"))
+    else if (!strcmp(o.cmd, "schemes")) {
+        rc = 0;
+        for (int k = 0; k < ts_val_nschemes; k++)
+            if (fprintf(out, "%s\n", ts_val_schemes[k].name) < 0) rc = 1;
+    } else if (!strcmp(o.cmd, "failmap"))
         rc = ts_val_cmd_failmap(o.scheme, o.n_nshell ? o.nshell[0] : 10, o.sweeps > 0 ? o.sweeps : 2000, o.seed, out);
     else {
         fprintf(stderr, "ts_validate: unknown command '%s'\n", o.cmd);
