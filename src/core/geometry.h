@@ -41,16 +41,17 @@ static inline bool ts_geom_needs_angles(const ts_vesicle *v)
 }
 
 /* Contribution of the star triangle (i, a, b) to vertex i (cotangent scheme, REF §3.1), from the edge
- * vectors ea = x_a - x_i, eb = x_b - x_i and the cotangents at a and b:
+ * vectors ea = x_a - x_i, eb = x_b - x_i, their squared lengths la = |ea|^2, lb = |eb|^2 and the
+ * cotangents at a and b:
  * out[0..2] = cot(b)/2 ea + cot(a)/2 eb (curvature vector),
  * out[3] = (cot(b) |ea|^2 + cot(a) |eb|^2) / 8 (circumcentric dual area). */
-static inline void ts_geom_corner_row(const double ea[3], const double eb[3], double cot_a, double cot_b,
-                                      double out[4])
+static inline void ts_geom_corner_row(const double ea[3], const double eb[3], double la, double lb, double cot_a,
+                                      double cot_b, double out[4])
 {
     out[0] = 0.5 * (cot_b * ea[0] + cot_a * eb[0]);
     out[1] = 0.5 * (cot_b * ea[1] + cot_a * eb[1]);
     out[2] = 0.5 * (cot_b * ea[2] + cot_a * eb[2]);
-    out[3] = 0.125 * (cot_b * ts_geom_dot3(ea, ea) + cot_a * ts_geom_dot3(eb, eb));
+    out[3] = 0.125 * (cot_b * la + cot_a * lb);
 }
 
 /* Signed volume of the tetrahedron (origin, a, b, c): -(1/6) a . (b x c), positive for the inward
@@ -93,9 +94,11 @@ static inline void ts_geom_tri_compute(const double *a, const double *b, const d
         g->angle[2] = atan2(len, dcc);
     }
     double nab[3] = {-ab[0], -ab[1], -ab[2]}, nac[3] = {-ac[0], -ac[1], -ac[2]}, nbc[3] = {-bc[0], -bc[1], -bc[2]};
-    ts_geom_corner_row(ab, ac, g->cot[1], g->cot[2], rows[0]);   /* i = a: b - a, c - a */
-    ts_geom_corner_row(bc, nab, g->cot[2], g->cot[0], rows[1]);  /* i = b: c - b, a - b */
-    ts_geom_corner_row(nac, nbc, g->cot[0], g->cot[1], rows[2]); /* i = c: a - c, b - c */
+    /* each squared edge length serves two corners; |-e|^2 has the bits of |e|^2 */
+    const double lab = ts_geom_dot3(ab, ab), lac = ts_geom_dot3(ac, ac), lbc = ts_geom_dot3(bc, bc);
+    ts_geom_corner_row(ab, ac, lab, lac, g->cot[1], g->cot[2], rows[0]);   /* i = a: b - a, c - a */
+    ts_geom_corner_row(bc, nab, lbc, lab, g->cot[2], g->cot[0], rows[1]);  /* i = b: c - b, a - b */
+    ts_geom_corner_row(nac, nbc, lac, lbc, g->cot[0], g->cot[1], rows[2]); /* i = c: a - c, b - c */
 }
 
 /* Star sums of a vertex (curvature vector, dual area, sum of inward normals), accumulated slot by
