@@ -23,6 +23,8 @@ static const double PI = 3.14159265358979323846;
 #define MAX_LIST 16
 
 int ts_val_cmd_failmap(const char *scheme, int nshell, long sweeps, uint64_t seed, FILE *out); /* failmap.c */
+int ts_val_cmd_scene(const char *tape, const char *scheme, const int *nshell, int n_nshell, long sweeps, long every,
+                     int blocks, int seed_given, uint64_t seed, int replicas, FILE *out); /* scene.c */
 
 typedef struct options {
     const char *cmd;
@@ -34,6 +36,8 @@ typedef struct options {
     long sweeps, equil, every;
     int lmin, lmax, blocks;
     uint64_t seed;
+    int seed_given;      /* --seed was given (scene: else the tape's random_seed) */
+    int replicas;        /* scene: runs with seeds S, S + 1, ... */
     const char *out, *spectrum, *tape, *trace;
     double min_cpu;      /* seconds of sweeps timed at least (sphere) */
     double start_bond;   /* > 0: start kappa/equilibrium runs on a sphere with this mean bond */
@@ -56,6 +60,9 @@ static void usage(FILE *f)
             "  equilibrium  two replicas: energy distributions (KS) and acceptance rates over time\n"
             "  failmap      failure map: short runs over kappa, c0, stepsize, dmax and large f; mesh\n"
             "               quality, non-finite rejections, sphere-energy error, active work\n"
+            "  scene        a tape of examples/ at given nshell(s) and scheme(s) for a fixed short\n"
+            "               protocol: gyration eigenvalues / their sum, CMC cluster sizes (second-half\n"
+            "               means, block errors), CPU time per sweep (docs/scenes.md)\n"
             "options:\n"
             "  --scheme NAME    one scheme (default: every scheme in validation/schemes.c)\n"
             "  --nshell N[,N]   mesh size(s) (sphere default 5,8,10,15,20,30,40,60; kappa 10;\n"
@@ -64,16 +71,18 @@ static void usage(FILE *f)
             "  --sweeps S       production sweeps (kappa 200000; equilibrium 100000; estimator: the\n"
             "                   number of synthetic surfaces, 400)\n"
             "  --equil E        equilibration sweeps discarded (kappa and equilibrium 40000)\n"
-            "  --every K        sweeps between spectrum samples (kappa, default 10)\n"
+            "  --every K        sweeps between spectrum samples (kappa, default 10); scene: sweeps\n"
+            "                   between samples, each an outer iteration of the run loop (default 20)\n"
+            "  --replicas R     scene: R runs per point, seeds S ... S + R - 1 (default 1)\n"
             "  --lmin L --lmax L  fit range (default 2 and floor(sqrt(N)/3) clamped to [4, 12])\n"
             "  --start-bond B   kappa, equilibrium: start on a sphere with mean bond B instead of the\n"
             "                   bipyramid (the projection leaves bonds below 1: not recommended)\n"
             "  --pressure P     kappa, equilibrium: pswitch on with p_in - p_out = P\n"
             "  --constvol 2     kappa, equilibrium: volume held within the reference tolerance\n"
             "  --blocks B       blocks for the error bars (default 8)\n"
-            "  --seed S         seed (default 1; replicas use S and S + 1)\n"
+            "  --seed S         seed (default 1; replicas use S and S + 1; scene: the tape's)\n"
             "  --tape FILE      take the parameters from a tape (kappa, equilibrium); --nshell and\n"
-            "                   --kappa still override\n"
+            "                   --kappa still override; scene: the scene (required)\n"
             "  --spectrum FILE  kappa: also write the per-l spectrum to FILE\n"
             "  --trace FILE     kappa: also write the time series of area, volume, reduced volume and P_l\n"
             "  --out FILE       write the CSV to FILE instead of stdout\n");
@@ -113,6 +122,7 @@ static int parse_args(int argc, char **argv, options *o)
     o->lmax = 0;
     o->blocks = 8;
     o->seed = 1;
+    o->replicas = 1;
     o->min_cpu = 0.5;
     o->start_bond = -1;
     if (argc < 2) return -1;
@@ -148,6 +158,9 @@ static int parse_args(int argc, char **argv, options *o)
         } else if (!strcmp(a, "--seed")) {
             o->seed = strtoull(val, &end, 10);
             if (*end) goto bad;
+            o->seed_given = 1;
+        } else if (!strcmp(a, "--replicas")) {
+            if ((o->replicas = (int)strtol(val, &end, 10)) < 1 || o->replicas > 100 || *end) goto bad;
         } else if (!strcmp(a, "--out")) {
             o->out = val;
         } else if (!strcmp(a, "--spectrum")) {
@@ -791,6 +804,9 @@ int main(int argc, char **argv)
     else if (!strcmp(o.cmd, "equilibrium")) rc = cmd_equilibrium(&o, out);
     else if (!strcmp(o.cmd, "failmap"))
         rc = ts_val_cmd_failmap(o.scheme, o.n_nshell ? o.nshell[0] : 10, o.sweeps > 0 ? o.sweeps : 2000, o.seed, out);
+    else if (!strcmp(o.cmd, "scene"))
+        rc = ts_val_cmd_scene(o.tape, o.scheme, o.nshell, o.n_nshell, o.sweeps > 0 ? o.sweeps : 4000,
+                              o.every > 0 ? o.every : 20, o.blocks, o.seed_given, o.seed, o.replicas, out);
     else {
         fprintf(stderr, "ts_validate: unknown command '%s'\n", o.cmd);
         usage(stderr);
