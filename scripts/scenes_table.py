@@ -124,8 +124,9 @@ def main():
             ns, cpu, sc, row, _ = ch
             w = max(measures, key=lambda m: abs(float(row[m + "_dev"])))
             dev = f"{w} {pct(float(row[w + '_dev']))} ± {100 * float(row[w + '_dev_err']):.1f}"
-            if row[w + "_firm"] == "no" or any(row[m + "_firm"] == "no" for m in measures):
-                dev += " (borderline)"
+            weak = [m for m in measures if row[m + "_firm"] == "no"]
+            if weak:
+                dev += " (borderline: " + ", ".join(weak) + ")"
             return [f"{ns}, {sc}", dev, row["speedup"]]
 
         all_ch = describe(choose("pass_all"), TESTED)
@@ -156,6 +157,21 @@ def main():
               "|---|" + "---|" * len(cands_all)]
     for tape, cells in grid:
         lines.append(f"| {tape} | " + " | ".join(cells) + " |")
+    lines += ["", "Per candidate over the scenes: mean deviation of l1 and of ⟨N⟩ from REF (their range in "
+              "brackets), scenes that pass the shape measures and ⟨N⟩, mean speed-up:", "",
+              "| nshell | scheme | l1 deviation | ⟨N⟩ deviation | pass shape | pass ⟨N⟩ | speed-up |",
+              "|---|---|---|---|---|---|---|"]
+    for ns, sc in cands_all:
+        rs = [r for r in summary if r["nshell"] == ns and r["scheme"] == sc]
+        if not rs:
+            continue
+        d1 = [float(r["l1_dev"]) for r in rs]
+        dn = [float(r["mean_cluster_dev"]) for r in rs]
+        sp = [float(r["speedup"]) for r in rs]
+        lines.append(f"| {ns} | {sc} | {pct(sum(d1) / len(d1))} [{pct(min(d1))}, {pct(max(d1))}] "
+                     f"| {pct(sum(dn) / len(dn))} [{pct(min(dn))}, {pct(max(dn))}] "
+                     f"| {sum(r['pass_shape'] == 'yes' for r in rs)}/{len(rs)} "
+                     f"| {sum(r['pass_clusters'] == 'yes' for r in rs)}/{len(rs)} | {sum(sp) / len(sp):.2f} |")
     block = "\n".join(lines)
     if os.path.exists(a.doc):
         with open(a.doc) as f:
