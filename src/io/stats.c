@@ -3,6 +3,8 @@
 
 #include "stats.h"
 
+#include "clusters.h"
+
 #include <errno.h>
 #include <inttypes.h>
 #include <math.h>
@@ -26,7 +28,8 @@ _Static_assert(TS_REJ_COUNT == 11, "a move outcome was added: name its column in
 /* The leading columns keep the reference's names and spellings (Sucess, lamdba1). */
 static const char *const leading_columns =
     "Epoch,OuterLoop,VertexMoveSucessRate,BondFlipSuccessRate,Volume,Area,lamdba1,lambda2,lambda3,"
-    "E_total,E_bending,E_binding,E_adhesion,E_pressure,E_stretching,W_active";
+    "E_total,E_bending,E_binding,E_adhesion,E_pressure,E_stretching,W_active,"
+    "cmc_clusters,cmc_mean_cluster_size,cmc_largest_cluster";
 
 static void msg(FILE *err, const char *path, const char *what, int e)
 {
@@ -191,6 +194,15 @@ int ts_stats_row(ts_stats *s, const ts_vesicle *v, long outer_iteration, long ep
     }
     double lambda[3];
     if (ts_gyration_eigen(v, lambda) != 0) lambda[0] = lambda[1] = lambda[2] = NAN;
+    /* CMC clusters (the paper's mean cluster size <N>); the workspace lives for this row only */
+    ts_cluster_stats cs = {0};
+    int32_t *ws = malloc(sizeof(int32_t) * (size_t)ts_clusters_workspace_len(v->m.nv));
+    if (!ws) {
+        msg(err, s->path, "out of memory", 0);
+        return 1;
+    }
+    ts_clusters(&v->m, v->species, ws, &cs);
+    free(ws);
     ts_energy e;
     ts_energy_sum(v, &e);
 
@@ -208,6 +220,9 @@ int ts_stats_row(ts_stats *s, const ts_vesicle *v, long outer_iteration, long ep
     put_real(fp, e.pressure);
     put_real(fp, e.stretching);
     put_real(fp, now->work - st->work);
+    fprintf(fp, ",%" PRId32, cs.nclusters);
+    put_real(fp, cs.mean);
+    fprintf(fp, ",%" PRId32, cs.largest);
     fprintf(fp, ",%" PRIu64, va);
     for (int c = 0; c < TS_REJ_COUNT; c++) fprintf(fp, ",%" PRIu64, vr[c]);
     fprintf(fp, ",%" PRIu64, fa);

@@ -15,6 +15,7 @@
 #include <libxml/tree.h>
 #include <zlib.h>
 
+#include "clusters.h"
 #include "harness.h"
 #include "pvd.h"
 #include "rng.h"
@@ -547,7 +548,8 @@ static void statistics_csv(void)
     CHECK(hl == strlen(header) && hl < sizeof header);
     static const char lead[] = "Epoch,OuterLoop,VertexMoveSucessRate,BondFlipSuccessRate,Volume,Area,"
                                "lamdba1,lambda2,lambda3,E_total,E_bending,E_binding,E_adhesion,"
-                               "E_pressure,E_stretching,W_active,vertex_attempts,";
+                               "E_pressure,E_stretching,W_active,cmc_clusters,cmc_mean_cluster_size,"
+                               "cmc_largest_cluster,vertex_attempts,";
     CHECK(strncmp(header, lead, sizeof lead - 1) == 0);
     CHECK(strstr(header, ",vertex_attempts,vertex_accepted,vertex_rej_bond_length,") != NULL);
     CHECK(strstr(header, ",flip_rej_metropolis,flip_rej_obtuse,wall_seconds") != NULL);
@@ -579,6 +581,20 @@ static void statistics_csv(void)
     for (int c = 0; c < 4; c++) p = strchr(p, ',') + 1;
     CHECK(strtod(p, NULL) == v.volume);
     CHECK(strstr(row, ",10,4,") != NULL);
+    /* cluster columns 17-19 are those of ts_clusters on the same state (10 CMC) */
+    {
+        int32_t ws[2 * 47];
+        ts_cluster_stats cs;
+        CHECK(v.m.nv == 47);
+        ts_clusters(&v.m, v.species, ws, &cs);
+        CHECK(cs.ncmc == 10 && cs.nclusters >= 1 && cs.nclusters <= 10);
+        char *q = row;
+        for (int c = 0; c < 16; c++) q = strchr(q, ',') + 1;
+        char *end;
+        CHECK(strtol(q, &end, 10) == cs.nclusters && *end == ',');
+        CHECK(strtod(end + 1, &end) == cs.mean && *end == ',');
+        CHECK(strtol(end + 1, &end, 10) == cs.largest && *end == ',');
+    }
     size_t rl = strlen(row);
     CHECK(rl > 9 && strcmp(row + rl - 9, ",0.250000") == 0);
     free(file);
