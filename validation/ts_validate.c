@@ -289,7 +289,10 @@ static int cmd_sphere(const options *o, FILE *out)
                 ts_val_passive_params(&p, nshell, 20.0, sc->id);
                 ts_rng *rng = ts_rng_create(o->seed + 1000 * (uint64_t)nshell + 7);
                 ts_vesicle v;
-                if (!rng || ts_vesicle_create(&v, &p, rng) != 0) return 1;
+                if (!rng || ts_vesicle_create(&v, &p, rng) != 0) {
+                    ts_rng_destroy(rng);
+                    return 1;
+                }
                 /* thermal: the triangulation of a passive vesicle (kappa 20) after 200 sweeps */
                 if (variant == 1)
                     for (int s = 0; s < 200; s++) ts_sweep(&v, rng);
@@ -398,12 +401,20 @@ static int cmd_synthetic(const options *o, FILE *out)
     ts_val_passive_params(&p, nshell, 20.0, TS_SCHEME_COTAN);
     ts_rng *rng = ts_rng_create(o->seed);
     ts_vesicle v;
-    if (!rng || ts_vesicle_create(&v, &p, rng) != 0) return 1;
+    if (!rng || ts_vesicle_create(&v, &p, rng) != 0) {
+        ts_rng_destroy(rng);
+        return 1;
+    }
     ts_val_project_sphere(&v, R);
-    if (ts_val_perturb_radial(&v, R, n, L, M, A) != 0) return 1;
     double *ulm = calloc((size_t)ts_val_nlm(lmax), sizeof *ulm);
-    if (!ulm) return 1;
-    double Rest = ts_val_shape_coefficients(&v, lmax, ulm);
+    double Rest = -1;
+    if (!ulm || ts_val_perturb_radial(&v, R, n, L, M, A) != 0 || (Rest = ts_val_shape_coefficients(&v, lmax, ulm)) < 0) {
+        fprintf(stderr, "ts_validate: synthetic surface failed (out of memory)\n");
+        free(ulm);
+        ts_vesicle_free(&v);
+        ts_rng_destroy(rng);
+        return 1;
+    }
     fprintf(out, "nshell,nv,l,m,input,recovered,abs_err\n");
     double worst = 0;
     for (int l = 1; l <= lmax; l++)
@@ -440,7 +451,10 @@ static int cmd_estimator(const options *o, FILE *out)
             ts_val_passive_params(&p, nshell, kappa, TS_SCHEME_COTAN);
             ts_rng *rng = ts_rng_create(o->seed);
             ts_vesicle v;
-            if (!rng || ts_vesicle_create(&v, &p, rng) != 0) return 1;
+            if (!rng || ts_vesicle_create(&v, &p, rng) != 0) {
+                ts_rng_destroy(rng);
+                return 1;
+            }
             if (variant == 1) /* vertex directions of an equilibrated vesicle */
                 for (int s = 0; s < 40000; s++) ts_sweep(&v, rng);
             ts_val_project_sphere(&v, 1.0);
@@ -450,7 +464,13 @@ static int cmd_estimator(const options *o, FILE *out)
             const int lmax = o->lmax ? o->lmax : default_lmax(v.m.nv);
             const int lgen = (int)floor(sqrt((double)v.m.nv)); /* up to the mesh resolution: aliasing included */
             double *P = calloc((size_t)lmax + 1, sizeof *P);
-            if (!P || ts_val_synthetic_ensemble(&v, R, kappa, sb[q], lgen, lmax, nsamples, rng, P) != 0) return 1;
+            if (!P || ts_val_synthetic_ensemble(&v, R, kappa, sb[q], lgen, lmax, nsamples, rng, P) != 0) {
+                fprintf(stderr, "ts_validate: synthetic ensemble failed (out of memory)\n");
+                free(P);
+                ts_vesicle_free(&v);
+                ts_rng_destroy(rng);
+                return 1;
+            }
             double kf = NAN, bf = NAN;
             ts_val_fit_kappa(P, o->lmin, lmax, &kf, &bf);
             fprintf(out, "%d,%d,%s,%g,%g,%d,%d,%d,%d,%.5f,%.5f,%.4f\n", nshell, (int)v.m.nv, variant ? "thermal" : "regular",
@@ -473,148 +493,168 @@ static int default_lmax(int32_t nv)
     return l > 12 ? 12 : (l < 4 ? 4 : l);
 }
 
-static int cmd_kappa(const options *o, FILE *out)
+/* One kappa run (scheme sc, input modulus kappa_in): the CSV row to out, the spectrum rows to spec and
+ * the time series to trace when these are open. Everything it allocates is freed on every return. */
+static int kappa_one(const options *o, const ts_val_scheme *sc, double kappa_in, FILE *out, FILE *spec, FILE *trace)
 {
     const int nshell = o->n_nshell ? o->nshell[0] : 10;
+    const long sweeps = o->sweeps > 0 ? o->sweeps : 200000, equil = o->equil >= 0 ? o->equil : 40000;
+    const long every = o->every > 0 ? o->every : 10;
+    int rc = 1;
+    ts_rng *rng = NULL;
+    ts_vesicle v;
+    bool have_v = false;
+    double *P = NULL, *ulm = NULL, *series = NULL, *mean = NULL, *bm = NULL, *bk = NULL, *bb = NULL, *bP = NULL;
+    ts_params p;
+    if (run_params(o, &p, nshell, kappa_in, sc->id) != 0) goto done;
+    /* the membrane's modulus (species 0 of a tape; p.kappa of the built-in parameters) */
+    const double kappa = p.nspecies > 0 ? p.species[0].kappa : p.kappa;
+    const int nshell_run = p.nshell;
+    rng = ts_rng_create(o->seed);
+    if (!rng || ts_vesicle_create(&v, &p, rng) != 0) goto done;
+    have_v = true;
+    if (o->start_bond > 0) ts_val_start_on_sphere(&v, o->start_bond);
+    const int lmax = o->lmax ? o->lmax : default_lmax(v.m.nv), lmin = o->lmin;
+    if (lmax <= lmin) {
+        fprintf(stderr, "ts_validate: lmax must exceed lmin\n");
+        goto done;
+    }
+    const long ns = sweeps / every;
+    P = calloc((size_t)ns * (size_t)(lmax + 1), sizeof *P);
+    ulm = calloc((size_t)ts_val_nlm(lmax), sizeof *ulm);
+    series = calloc((size_t)ns, sizeof *series);
+    mean = calloc((size_t)(lmax + 1), sizeof *mean);
+    bm = calloc((size_t)(lmax + 1), sizeof *bm);
+    bk = calloc((size_t)o->blocks, sizeof *bk);
+    bb = calloc((size_t)o->blocks, sizeof *bb);
+    bP = calloc((size_t)o->blocks * (size_t)(lmax + 1), sizeof *bP);
+    if (!P || !ulm || !series || !mean || !bm || !bk || !bb || !bP) {
+        fprintf(stderr, "ts_validate: out of memory\n");
+        goto done;
+    }
+    for (long s = 0; s < equil; s++) ts_sweep(&v, rng);
+    ts_counters c0 = v.count;
+    double tcpu = 0, sumR = 0;
+    long got = 0;
+    for (long s = 1; s <= ns * every; s++) {
+        double t0 = ts_val_cpu_seconds();
+        ts_sweep(&v, rng);
+        tcpu += ts_val_cpu_seconds() - t0;
+        if (s % every == 0) {
+            double R = ts_val_shape_coefficients(&v, lmax, ulm);
+            if (R < 0) {
+                fprintf(stderr, "ts_validate: shape coefficients failed (out of memory)\n");
+                goto done;
+            }
+            sumR += R;
+            ts_val_power(lmax, ulm, P + (size_t)got * (lmax + 1));
+            series[got] = P[(size_t)got * (lmax + 1) + 2];
+            if (trace) {
+                const double *pl = P + (size_t)got * (lmax + 1);
+                double rv = v.volume / (4 * PI / 3 * pow(v.total_area / (4 * PI), 1.5));
+                fprintf(trace, "%s,%g,%ld,%.6f,%.6f,%.6f,%.6f", sc->name, kappa, s, v.total_area, v.volume, rv, R);
+                for (int l = 2; l <= 6; l++) fprintf(trace, ",%.6e", l <= lmax ? pl[l] : NAN);
+                fputc('\n', trace);
+            }
+            got++;
+        }
+        if (s % (sweeps / 10 > 0 ? sweeps / 10 : 1) == 0)
+            fprintf(stderr, "kappa %s k=%g nshell %d: %ld/%ld sweeps\n", sc->name, kappa, nshell_run, s, sweeps);
+    }
+    double acc_v = (double)(v.count.vertex_result[TS_MOVE_ACCEPTED] - c0.vertex_result[TS_MOVE_ACCEPTED]) /
+                   (double)(v.count.vertex_attempts - c0.vertex_attempts);
+    double acc_f = (double)(v.count.flip_result[TS_MOVE_ACCEPTED] - c0.flip_result[TS_MOVE_ACCEPTED]) /
+                   (double)(v.count.flip_attempts - c0.flip_attempts);
+    /* full-sample fit */
+    for (long s = 0; s < got; s++)
+        for (int l = 0; l <= lmax; l++) mean[l] += P[(size_t)s * (lmax + 1) + l] / (double)got;
+    double kfit = NAN, bfit = NAN;
+    if (ts_val_fit_kappa(mean, lmin, lmax, &kfit, &bfit) != 0) fprintf(stderr, "ts_validate: fit failed\n");
+    /* blocks */
+    const long per = got / o->blocks;
+    double sk = 0, skk = 0, sb = 0, sbb = 0, ss = 0, sss = 0;
+    for (int bl = 0; bl < o->blocks; bl++) {
+        for (int l = 0; l <= lmax; l++) bm[l] = 0;
+        for (long s = bl * per; s < (bl + 1) * per; s++)
+            for (int l = 0; l <= lmax; l++) bm[l] += P[(size_t)s * (lmax + 1) + l] / (double)per;
+        memcpy(bP + (size_t)bl * (lmax + 1), bm, sizeof(double) * (size_t)(lmax + 1));
+        double kb = NAN, b = NAN;
+        ts_val_fit_kappa(bm, lmin, lmax, &kb, &b);
+        bk[bl] = kb;
+        bb[bl] = b;
+        sk += kb, skk += kb * kb, sb += b, sbb += b * b, ss += b / kb, sss += (b / kb) * (b / kb);
+    }
+    const double nb = o->blocks;
+    double kerr = sqrt(fmax(0, (skk - sk * sk / nb) / (nb - 1)) / nb);
+    double berr = sqrt(fmax(0, (sbb - sb * sb / nb) / (nb - 1)) / nb);
+    double serr = sqrt(fmax(0, (sss - ss * ss / nb) / (nb - 1)) / nb);
+    double tau = ts_val_tau_int(series, (size_t)got) * (double)every;
+    fprintf(out, "%s,%d,%d,%g,%ld,%ld,%ld,%ld,%d,%d,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.1f,%.5f,%.5f,%.5f,%.6e,%llu\n",
+            sc->name, nshell_run, (int)v.m.nv, kappa, sweeps, equil, every, got, lmin, lmax, kfit, kerr, kfit / kappa,
+            kerr / kappa, bfit, berr, bfit / kfit, serr, tau, sumR / (double)got, acc_v, acc_f,
+            tcpu / (double)(ns * every), (unsigned long long)o->seed);
+    fflush(out);
+    fprintf(stderr, "kappa %s k=%g nshell %d: kappa_fit = %.3f +- %.3f (ratio %.3f +- %.3f), sigmabar %.2f, "
+                    "tau(P2) %.0f sweeps\n",
+            sc->name, kappa, nshell_run, kfit, kerr, kfit / kappa, kerr / kappa, bfit / kfit, tau);
+    if (spec) {
+        for (int l = 0; l <= lmax; l++) {
+            double s1 = 0, s2 = 0;
+            for (int bl = 0; bl < o->blocks; bl++) {
+                double x = bP[(size_t)bl * (lmax + 1) + l];
+                s1 += x, s2 += x * x;
+            }
+            double perr = sqrt(fmax(0, (s2 - s1 * s1 / nb) / (nb - 1)) / nb);
+            double X = (double)(l - 1) * l * (l + 1) * (l + 2), Z = (double)(l - 1) * (l + 2);
+            double fit = kfit * X + bfit * Z;
+            fprintf(spec, "%s,%d,%g,%d,%.6e,%.6e,%.6e,%.6e,%.5f\n", sc->name, nshell_run, kappa, l, mean[l], perr,
+                    mean[l] > 0 ? 1 / mean[l] : NAN, fit, l >= 2 ? mean[l] * fit : NAN);
+        }
+        fflush(spec);
+    }
+    rc = 0;
+done:
+    free(mean), free(bm), free(bk), free(bb), free(bP), free(P), free(ulm), free(series);
+    if (have_v) ts_vesicle_free(&v);
+    ts_rng_destroy(rng);
+    return rc;
+}
+
+static int cmd_kappa(const options *o, FILE *out)
+{
     static const double defk[] = {10, 20};
     const double *ks = o->n_kappa ? o->kappa : defk;
     /* with a tape and no --kappa: the tape's own kappa, once */
     const int nk = o->n_kappa ? o->n_kappa : (o->tape ? 1 : 2);
-    const long sweeps = o->sweeps > 0 ? o->sweeps : 200000, equil = o->equil >= 0 ? o->equil : 40000;
-    const long every = o->every > 0 ? o->every : 10;
-    FILE *spec = NULL;
+    FILE *spec = NULL, *trace = NULL;
+    int rc = 1;
     if (o->spectrum) {
         spec = fopen(o->spectrum, "w");
         if (!spec) {
             fprintf(stderr, "ts_validate: cannot write %s: %s\n", o->spectrum, strerror(errno));
-            return 1;
+            goto done;
         }
         fprintf(spec, "scheme,nshell,kappa_true,l,P,P_err,inv_P,inv_P_fit,equipartition\n");
     }
-    FILE *trace = NULL;
     if (o->trace) {
         trace = fopen(o->trace, "w");
         if (!trace) {
             fprintf(stderr, "ts_validate: cannot write %s: %s\n", o->trace, strerror(errno));
-            return 1;
+            goto done;
         }
         fprintf(trace, "scheme,kappa_true,sweep,area,volume,reduced_volume,R,P2,P3,P4,P5,P6\n");
     }
     fprintf(out, "scheme,nshell,nv,kappa_true,sweeps,equil,every,nsamples,lmin,lmax,kappa_fit,kappa_err,ratio,ratio_err,"
                  "b_fit,b_err,sigma_bar,sigma_bar_err,tau_P2_sweeps,mean_R,acc_vertex,acc_flip,cpu_s_per_sweep,seed\n");
-    int rc = 0;
-    for (int k = 0; k < ts_val_nschemes && !rc; k++) {
+    for (int k = 0; k < ts_val_nschemes; k++) {
         if (!scheme_selected(o, k)) continue;
-        const ts_val_scheme *sc = &ts_val_schemes[k];
-        for (int q = 0; q < nk && !rc; q++) {
-            ts_params p;
-            if (run_params(o, &p, nshell, ks[q], sc->id) != 0) return 1;
-            /* the membrane's modulus (species 0 of a tape; p.kappa of the built-in parameters) */
-            const double kappa = p.nspecies > 0 ? p.species[0].kappa : p.kappa;
-            const int nshell_run = p.nshell;
-            ts_rng *rng = ts_rng_create(o->seed);
-            ts_vesicle v;
-            if (!rng || ts_vesicle_create(&v, &p, rng) != 0) return 1;
-            if (o->start_bond > 0) ts_val_start_on_sphere(&v, o->start_bond);
-            const int lmax = o->lmax ? o->lmax : default_lmax(v.m.nv), lmin = o->lmin;
-            if (lmax <= lmin) {
-                fprintf(stderr, "ts_validate: lmax must exceed lmin\n");
-                return 1;
-            }
-            const long ns = sweeps / every;
-            double *P = calloc((size_t)ns * (size_t)(lmax + 1), sizeof *P);
-            double *ulm = calloc((size_t)ts_val_nlm(lmax), sizeof *ulm);
-            double *series = calloc((size_t)ns, sizeof *series);
-            if (!P || !ulm || !series) return 1;
-            for (long s = 0; s < equil; s++) ts_sweep(&v, rng);
-            ts_counters c0 = v.count;
-            double tcpu = 0, sumR = 0;
-            long got = 0;
-            for (long s = 1; s <= ns * every; s++) {
-                double t0 = ts_val_cpu_seconds();
-                ts_sweep(&v, rng);
-                tcpu += ts_val_cpu_seconds() - t0;
-                if (s % every == 0) {
-                    double R = ts_val_shape_coefficients(&v, lmax, ulm);
-                    if (R < 0) return 1;
-                    sumR += R;
-                    ts_val_power(lmax, ulm, P + (size_t)got * (lmax + 1));
-                    series[got] = P[(size_t)got * (lmax + 1) + 2];
-                    if (trace) {
-                        const double *pl = P + (size_t)got * (lmax + 1);
-                        double rv = v.volume / (4 * PI / 3 * pow(v.total_area / (4 * PI), 1.5));
-                        fprintf(trace, "%s,%g,%ld,%.6f,%.6f,%.6f,%.6f", sc->name, kappa, s, v.total_area, v.volume, rv, R);
-                        for (int l = 2; l <= 6; l++) fprintf(trace, ",%.6e", l <= lmax ? pl[l] : NAN);
-                        fputc('\n', trace);
-                    }
-                    got++;
-                }
-                if (s % (sweeps / 10 > 0 ? sweeps / 10 : 1) == 0)
-                    fprintf(stderr, "kappa %s k=%g nshell %d: %ld/%ld sweeps\n", sc->name, kappa, nshell_run, s, sweeps);
-            }
-            double acc_v = (double)(v.count.vertex_result[TS_MOVE_ACCEPTED] - c0.vertex_result[TS_MOVE_ACCEPTED]) /
-                           (double)(v.count.vertex_attempts - c0.vertex_attempts);
-            double acc_f = (double)(v.count.flip_result[TS_MOVE_ACCEPTED] - c0.flip_result[TS_MOVE_ACCEPTED]) /
-                           (double)(v.count.flip_attempts - c0.flip_attempts);
-            /* full-sample fit */
-            double *mean = calloc((size_t)(lmax + 1), sizeof *mean);
-            double *bm = calloc((size_t)(lmax + 1), sizeof *bm);
-            double *bk = calloc((size_t)o->blocks, sizeof *bk), *bb = calloc((size_t)o->blocks, sizeof *bb);
-            double *bP = calloc((size_t)o->blocks * (size_t)(lmax + 1), sizeof *bP);
-            if (!mean || !bm || !bk || !bb || !bP) return 1;
-            for (long s = 0; s < got; s++)
-                for (int l = 0; l <= lmax; l++) mean[l] += P[(size_t)s * (lmax + 1) + l] / (double)got;
-            double kfit = NAN, bfit = NAN;
-            if (ts_val_fit_kappa(mean, lmin, lmax, &kfit, &bfit) != 0) fprintf(stderr, "ts_validate: fit failed\n");
-            /* blocks */
-            const long per = got / o->blocks;
-            double sk = 0, skk = 0, sb = 0, sbb = 0, ss = 0, sss = 0;
-            for (int bl = 0; bl < o->blocks; bl++) {
-                for (int l = 0; l <= lmax; l++) bm[l] = 0;
-                for (long s = bl * per; s < (bl + 1) * per; s++)
-                    for (int l = 0; l <= lmax; l++) bm[l] += P[(size_t)s * (lmax + 1) + l] / (double)per;
-                memcpy(bP + (size_t)bl * (lmax + 1), bm, sizeof(double) * (size_t)(lmax + 1));
-                double kb = NAN, b = NAN;
-                ts_val_fit_kappa(bm, lmin, lmax, &kb, &b);
-                bk[bl] = kb;
-                bb[bl] = b;
-                sk += kb, skk += kb * kb, sb += b, sbb += b * b, ss += b / kb, sss += (b / kb) * (b / kb);
-            }
-            const double nb = o->blocks;
-            double kerr = sqrt(fmax(0, (skk - sk * sk / nb) / (nb - 1)) / nb);
-            double berr = sqrt(fmax(0, (sbb - sb * sb / nb) / (nb - 1)) / nb);
-            double serr = sqrt(fmax(0, (sss - ss * ss / nb) / (nb - 1)) / nb);
-            double tau = ts_val_tau_int(series, (size_t)got) * (double)every;
-            fprintf(out, "%s,%d,%d,%g,%ld,%ld,%ld,%ld,%d,%d,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.1f,%.5f,%.5f,%.5f,%.6e,%llu\n",
-                    sc->name, nshell_run, (int)v.m.nv, kappa, sweeps, equil, every, got, lmin, lmax, kfit, kerr, kfit / kappa,
-                    kerr / kappa, bfit, berr, bfit / kfit, serr, tau, sumR / (double)got, acc_v, acc_f,
-                    tcpu / (double)(ns * every), (unsigned long long)o->seed);
-            fflush(out);
-            fprintf(stderr, "kappa %s k=%g nshell %d: kappa_fit = %.3f +- %.3f (ratio %.3f +- %.3f), sigmabar %.2f, "
-                            "tau(P2) %.0f sweeps\n",
-                    sc->name, kappa, nshell_run, kfit, kerr, kfit / kappa, kerr / kappa, bfit / kfit, tau);
-            if (spec) {
-                for (int l = 0; l <= lmax; l++) {
-                    double s1 = 0, s2 = 0;
-                    for (int bl = 0; bl < o->blocks; bl++) {
-                        double x = bP[(size_t)bl * (lmax + 1) + l];
-                        s1 += x, s2 += x * x;
-                    }
-                    double perr = sqrt(fmax(0, (s2 - s1 * s1 / nb) / (nb - 1)) / nb);
-                    double X = (double)(l - 1) * l * (l + 1) * (l + 2), Z = (double)(l - 1) * (l + 2);
-                    double fit = kfit * X + bfit * Z;
-                    fprintf(spec, "%s,%d,%g,%d,%.6e,%.6e,%.6e,%.6e,%.5f\n", sc->name, nshell_run, kappa, l, mean[l], perr,
-                            mean[l] > 0 ? 1 / mean[l] : NAN, fit, l >= 2 ? mean[l] * fit : NAN);
-                }
-                fflush(spec);
-            }
-            free(mean), free(bm), free(bk), free(bb), free(bP), free(P), free(ulm), free(series);
-            ts_vesicle_free(&v);
-            ts_rng_destroy(rng);
-        }
+        for (int q = 0; q < nk; q++)
+            if (kappa_one(o, &ts_val_schemes[k], ks[q], out, spec, trace) != 0) goto done;
     }
-    if (spec) fclose(spec);
-    if (trace) fclose(trace);
+    rc = 0;
+done:
+    if (spec && fclose(spec) != 0) rc = 1;
+    if (trace && fclose(trace) != 0) rc = 1;
     return rc;
 }
 
@@ -630,13 +670,20 @@ static int run_replica(const ts_params *p, uint64_t seed, double start_bond, lon
 {
     ts_rng *rng = ts_rng_create(seed);
     ts_vesicle v;
-    if (!rng || ts_vesicle_create(&v, p, rng) != 0) return -1;
+    if (!rng || ts_vesicle_create(&v, p, rng) != 0) {
+        ts_rng_destroy(rng);
+        return -1;
+    }
     if (start_bond > 0) ts_val_start_on_sphere(&v, start_bond);
     r->E = calloc((size_t)sweeps, sizeof(double));
     r->A = calloc((size_t)sweeps, sizeof(double));
     r->accv = calloc((size_t)sweeps, sizeof(double));
     r->accf = calloc((size_t)sweeps, sizeof(double));
-    if (!r->E || !r->A || !r->accv || !r->accf) return -1;
+    if (!r->E || !r->A || !r->accv || !r->accf) { /* the caller frees the arrays */
+        ts_vesicle_free(&v);
+        ts_rng_destroy(rng);
+        return -1;
+    }
     for (long s = 0; s < equil; s++) ts_sweep(&v, rng);
     double t0 = ts_val_cpu_seconds();
     for (long s = 0; s < sweeps; s++) {
@@ -707,7 +754,11 @@ static int cmd_equilibrium(const options *o, FILE *out)
         replica r[2];
         memset(r, 0, sizeof r);
         for (int q = 0; q < 2; q++)
-            if (run_replica(&p, o->seed + (uint64_t)q, o->start_bond, equil, sweeps, &r[q]) != 0) return 1;
+            if (run_replica(&p, o->seed + (uint64_t)q, o->start_bond, equil, sweeps, &r[q]) != 0) {
+                fprintf(stderr, "ts_validate: replica %d failed (out of memory)\n", q + 1);
+                for (int j = 0; j < 2; j++) free(r[j].E), free(r[j].A), free(r[j].accv), free(r[j].accf);
+                return 1;
+            }
         char head[128];
         snprintf(head, sizeof head, "%s,%d,%g,%ld,%ld", sc->name, p.nshell,
                  p.nspecies > 0 ? p.species[0].kappa : p.kappa, sweeps, equil);
