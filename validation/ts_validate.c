@@ -21,6 +21,7 @@
 static const double PI = 3.14159265358979323846;
 
 #define MAX_LIST 16
+#define MAX_SCHEMES (TS_SCHEME_LAST + 1) /* schemes.c lists each scheme of enum ts_scheme at most once */
 
 int ts_val_cmd_failmap(const char *scheme, int nshell, long sweeps, uint64_t seed, FILE *out); /* failmap.c */
 
@@ -214,29 +215,52 @@ static int run_params(const options *o, ts_params *p, int nshell, double kappa, 
     return 0;
 }
 
-/* CPU seconds per sweep of a passive vesicle (kappa 20) at this nshell and scheme: 10 sweeps from the
- * bipyramid, then at least 20 sweeps and min_cpu seconds timed. */
-static double time_per_sweep(int nshell, ts_scheme scheme, double min_cpu, uint64_t seed)
+/* CPU seconds per sweep of a passive vesicle (kappa 20, ncmc 0) at this nshell, for every scheme that
+ * o selects (cpu[k] for ts_val_schemes[k]; NAN for the others): each scheme's vesicle makes 10 sweeps
+ * from the bipyramid, then the schemes are timed in turn, TIME_ROUNDS rounds of at least 4 sweeps and
+ * min_cpu / TIME_ROUNDS seconds of process CPU time each, and a scheme's time is its fastest round.
+ * Taking turns gives every scheme the same share of whatever else runs on the machine, and the fastest
+ * round drops the rounds that other work slowed down (on a shared machine, single timings of one
+ * scheme after the other gave ratios that scattered by up to 2x). Returns 0, or -1 if a vesicle
+ * cannot be built. */
+#define TIME_ROUNDS 5
+static int time_per_sweep(const options *o, int nshell, double *cpu)
 {
-    ts_params p;
-    ts_val_passive_params(&p, nshell, 20.0, scheme);
-    ts_rng *rng = ts_rng_create(seed);
-    ts_vesicle v;
-    if (!rng || ts_vesicle_create(&v, &p, rng) != 0) {
-        ts_rng_destroy(rng);
-        return NAN;
+    ts_rng *rng[MAX_SCHEMES] = {NULL};
+    ts_vesicle v[MAX_SCHEMES];
+    bool have[MAX_SCHEMES] = {false};
+    int rc = 0;
+    for (int k = 0; k < ts_val_nschemes; k++) {
+        cpu[k] = NAN;
+        if (!scheme_selected(o, k)) continue;
+        ts_params p;
+        ts_val_passive_params(&p, nshell, 20.0, ts_val_schemes[k].id);
+        rng[k] = ts_rng_create(o->seed);
+        if (!rng[k] || ts_vesicle_create(&v[k], &p, rng[k]) != 0) {
+            rc = -1;
+            goto done;
+        }
+        have[k] = true;
+        for (int s = 0; s < 10; s++) ts_sweep(&v[k], rng[k]);
     }
-    for (int s = 0; s < 10; s++) ts_sweep(&v, rng);
-    double t0 = ts_val_cpu_seconds(), t = 0;
-    long n = 0;
-    while (n < 20 || t < min_cpu) {
-        ts_sweep(&v, rng);
-        n++;
-        t = ts_val_cpu_seconds() - t0;
+    for (int round = 0; round < TIME_ROUNDS; round++)
+        for (int k = 0; k < ts_val_nschemes; k++) {
+            if (!have[k]) continue;
+            double t0 = ts_val_cpu_seconds(), t = 0;
+            long n = 0;
+            while (n < 4 || t < o->min_cpu / TIME_ROUNDS) {
+                ts_sweep(&v[k], rng[k]);
+                n++;
+                t = ts_val_cpu_seconds() - t0;
+            }
+            if (!(t / (double)n >= cpu[k])) cpu[k] = t / (double)n; /* also replaces the initial NAN */
+        }
+done:
+    for (int k = 0; k < ts_val_nschemes; k++) {
+        if (have[k]) ts_vesicle_free(&v[k]);
+        ts_rng_destroy(rng[k]);
     }
-    ts_vesicle_free(&v);
-    ts_rng_destroy(rng);
-    return t / (double)n;
+    return rc;
 }
 
 /* ---- sphere ------------------------------------------------------------------------------------ */
@@ -277,12 +301,28 @@ static int cmd_sphere(const options *o, FILE *out)
     const int nns = o->n_nshell ? o->n_nshell : (int)(sizeof def / sizeof def[0]);
     fprintf(out, "scheme,nshell,nv,mesh,R,mean_bond,area_err,volume_err,energy_err,energy_c0_err,h_max_err,"
                  "h_rms_err,obtuse_frac,flips_accepted,folded,valence_min,valence_max,cpu_s_per_sweep,ns_per_vertex_sweep\n");
+    /* the timings first, all schemes of one nshell side by side (see time_per_sweep) */
+    double cpu_all[MAX_LIST * MAX_SCHEMES]; /* nns <= MAX_LIST (parse_list_i; def has 8) */
+    if (ts_val_nschemes > MAX_SCHEMES) {
+        fprintf(stderr, "ts_validate: schemes.c lists more schemes than enum ts_scheme has\n");
+        return 1;
+    }
+    for (int q = 0; q < nns; q++) {
+        if (time_per_sweep(o, ns[q], cpu_all + (size_t)q * MAX_SCHEMES) != 0) {
+            fprintf(stderr, "ts_validate: cannot build the timing vesicles (nshell %d)\n", ns[q]);
+            return 1;
+        }
+        for (int k = 0; k < ts_val_nschemes; k++)
+            if (scheme_selected(o, k))
+                fprintf(stderr, "sphere timing nshell %d %s: %.3g s/sweep\n", ns[q], ts_val_schemes[k].name,
+                        cpu_all[(size_t)q * MAX_SCHEMES + (size_t)k]);
+    }
     for (int k = 0; k < ts_val_nschemes; k++) {
         if (!scheme_selected(o, k)) continue;
         const ts_val_scheme *sc = &ts_val_schemes[k];
         for (int q = 0; q < nns; q++) {
             const int nshell = ns[q];
-            double cpu = time_per_sweep(nshell, sc->id, o->min_cpu, o->seed);
+            const double cpu = cpu_all[(size_t)q * MAX_SCHEMES + (size_t)k];
             for (int variant = 0; variant < 3; variant++) {
                 static const char *const vname[] = {"regular", "thermal", "random"};
                 ts_params p;
