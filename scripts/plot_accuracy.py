@@ -120,45 +120,48 @@ def plot_energy_vs_cpu(sphere, kappa, colours, out):
 
 
 def plot_convergence(sphere, cyl, colours, out):
-    fig, axes = plt.subplots(1, 3, figsize=(15, 4.8))
+    # colour: scheme (one legend for the figure); marker and line: quantity (one legend per panel), so
+    # the legends stay short however many schemes there are
+    from matplotlib.lines import Line2D
+    fig, axes = plt.subplots(1, 3, figsize=(15, 5.2))
     quantities = [("area_err", "area"), ("volume_err", "volume"), ("energy_err", "E (c0 = 0)"),
                   ("energy_c0_err", "E (c0 = 1/R)"), ("h_rms_err", "rms |HR - 1|")]
-    for ax, mesh in zip(axes[:2], ("regular", "thermal")):
+    torus = [("energy_err", "E vs torus"), ("energy_cyl_err", "E vs pi kappa L / r"),
+             ("energy_c0_err", "E (c0 = 1/2r)"), ("h_max_err", "max |H/H0 - 1|"), ("area_err", "area")]
+    drawn = set()
+
+    def draw(ax, rows_of, qs, dashed):
+        used = []
         for s, col in colours.items():
-            rows = sorted((r for r in sphere if r["scheme"] == s and r["mesh"] == mesh), key=lambda r: num(r, "nv"))
-            for (key, lab), mk in zip(quantities, "os^Dv"):
+            rows = rows_of(s)
+            for (key, lab), mk in zip(qs, "os^Dv"):
                 pts = [(num(r, "nv"), abs(num(r, key))) for r in rows]
                 pts = [p for p in pts if finite_pos(p[1])]
                 if pts:
-                    ax.plot(*zip(*pts), marker=mk, color=col, ms=4, label=f"{s}: {lab}",
-                            ls="-" if key.startswith("energy") else "--")
+                    ax.plot(*zip(*pts), marker=mk, color=col, ms=4, ls="--" if dashed(key) else "-")
+                    drawn.add(s)
+                    if (key, lab, mk) not in used:
+                        used.append((key, lab, mk))
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel("vertices N")
         ax.set_ylabel("relative error")
-        ax.set_title(f"Sphere, {mesh} mesh")
         ax.grid(True, which="both", alpha=0.3)
-        if ax.lines:
-            ax.legend(fontsize=7)
-    ax = axes[2]
-    for s, col in colours.items():
-        rows = sorted((r for r in cyl if r["scheme"] == s), key=lambda r: num(r, "nv"))
-        for (key, lab), mk in zip([("energy_err", "E vs torus"), ("energy_cyl_err", "E vs pi kappa L / r"),
-                                   ("energy_c0_err", "E (c0 = 1/2r)"), ("h_max_err", "max |H/H0 - 1|"),
-                                   ("area_err", "area")], "os^Dv"):
-            pts = [(num(r, "nv"), abs(num(r, key))) for r in rows]
-            pts = [p for p in pts if finite_pos(p[1])]
-            if pts:
-                ax.plot(*zip(*pts), marker=mk, color=col, ms=4, label=f"{s}: {lab}")
-    ax.set_xscale("log")
-    ax.set_yscale("log")
-    ax.set_xlabel("vertices N")
-    ax.set_ylabel("relative error")
-    ax.set_title("Torus R/r = 10 (periodic cylinder)")
-    ax.grid(True, which="both", alpha=0.3)
-    if ax.lines:
-        ax.legend(fontsize=7)
-    fig.tight_layout()
+        if used:
+            ax.legend(handles=[Line2D([], [], color="k", marker=mk, ms=4, ls="--" if dashed(key) else "-", label=lab)
+                               for key, lab, mk in used], fontsize=7, loc="lower left")
+
+    for ax, mesh in zip(axes[:2], ("regular", "thermal")):
+        draw(ax, lambda s, m=mesh: sorted((r for r in sphere if r["scheme"] == s and r["mesh"] == m),
+                                          key=lambda r: num(r, "nv")),
+             quantities, lambda key: not key.startswith("energy"))
+        ax.set_title(f"Sphere, {mesh} mesh")
+    draw(axes[2], lambda s: sorted((r for r in cyl if r["scheme"] == s), key=lambda r: num(r, "nv")), torus,
+         lambda key: False)
+    axes[2].set_title("Torus R/r = 10 (periodic cylinder)")
+    fig.legend(handles=[Line2D([], [], color=col, lw=2, label=s) for s, col in colours.items() if s in drawn],
+               loc="upper center", ncol=max(1, len(drawn)), fontsize=9, frameon=False)
+    fig.tight_layout(rect=(0, 0, 1, 0.94))
     fig.savefig(out, dpi=110)
     plt.close(fig)
 
