@@ -551,16 +551,8 @@ TS_HOT static ts_move_result flip(ts_vesicle *v, int32_t b, ts_rng *rng, double 
      * test comes after the length test: every bond is at most dmax long, so an attempt that fails the
      * topology test passes the length test, and the cause counted is the same in either order. */
     const uint8_t st = v->bflip[b];
-    if (!(st & TS_FLIP_UNDEFINED)) {
-        if (st & TS_FLIP_VALENCE) {
-            r = TS_REJ_VALENCE;
-            goto done;
-        }
-        if (st & TS_FLIP_FAR) {
-            r = TS_REJ_BOND_LENGTH;
-            goto done;
-        }
-    }
+    r = ts_move_flip_cached(v, b);
+    if (r != TS_MOVE_ACCEPTED) goto done;
     const int32_t it = m->bond[b][0], k = m->bond[b][1];
     int32_t wa = v->bquad[b][2], wb = v->bquad[b][3];
     if (st & TS_FLIP_UNDEFINED) { /* inconsistent mesh: the tests from the ring, as the reference does */

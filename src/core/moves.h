@@ -23,6 +23,30 @@ ts_move_result ts_move_vertex_by(ts_vesicle *v, int32_t i, const double dx[3], d
 
 /* One bond-flip attempt on bond b (reference-model.md §6). */
 ts_move_result ts_move_flip(ts_vesicle *v, int32_t b, ts_rng *rng, ts_move_info *info);
+
+/* The outcome of a flip of b decided by the cached cheap tests alone (v->bflip: valence, then the new
+ * bond's length): TS_REJ_VALENCE, TS_REJ_BOND_LENGTH, or TS_MOVE_ACCEPTED if the attempt goes on. */
+static inline ts_move_result ts_move_flip_cached(const ts_vesicle *v, int32_t b)
+{
+    const uint8_t st = v->bflip[b];
+    if (st & TS_FLIP_UNDEFINED) return TS_MOVE_ACCEPTED;
+    if (st & TS_FLIP_VALENCE) return TS_REJ_VALENCE;
+    if (st & TS_FLIP_FAR) return TS_REJ_BOND_LENGTH;
+    return TS_MOVE_ACCEPTED;
+}
+
+/* ts_move_flip for the sweep: the ~95% of attempts that the cached tests reject are counted here,
+ * inline, without a call; the rest go to ts_move_flip. Same outcomes and counts. */
+static inline void ts_move_flip_sweep(ts_vesicle *v, int32_t b, ts_rng *rng)
+{
+    const ts_move_result r = ts_move_flip_cached(v, b);
+    if (r == TS_MOVE_ACCEPTED) {
+        ts_move_flip(v, b, rng, NULL);
+        return;
+    }
+    v->count.flip_attempts++;
+    v->count.flip_result[r]++;
+}
 ts_move_result ts_move_flip_u(ts_vesicle *v, int32_t b, double u, ts_move_info *info);
 
 #endif
