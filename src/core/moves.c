@@ -158,8 +158,9 @@ static inline ts_move_result vertex_decide(ts_vesicle *v, int32_t i, const doubl
 
 /* Fast path, cotangent scheme. The vertex is at its trial position; returns the outcome and leaves
  * the caches accepted or restored (the caller restores the position). */
-TS_HOT static ts_move_result vertex_eval_cotan(ts_vesicle *v, int32_t i, const double dx[3], const double xn[3],
-                                        ts_rng *rng, double u_fixed, ts_move_info *info)
+TS_HOT static ts_move_result vertex_eval_cotan(ts_vesicle *v, int32_t i, const double dx[3],
+                                               const double xn[3], ts_rng *rng, double u_fixed,
+                                               ts_move_info *info)
 {
     static const int next3[3] = {1, 2, 0}, prev3[3] = {2, 0, 1};
     const ts_mesh *m = &v->m;
@@ -326,7 +327,7 @@ static ts_move_result vertex_eval_reference(ts_vesicle *v, int32_t i, const doub
 }
 
 TS_HOT static ts_move_result vertex_move(ts_vesicle *v, int32_t i, const double dx[3], ts_rng *rng,
-                                  double u_fixed, ts_move_info *info)
+                                         double u_fixed, ts_move_info *info)
 {
     v->count.vertex_attempts++;
     if (info) {

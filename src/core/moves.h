@@ -23,6 +23,8 @@ ts_move_result ts_move_vertex_by(ts_vesicle *v, int32_t i, const double dx[3], d
 
 /* One bond-flip attempt on bond b (reference-model.md §6). */
 ts_move_result ts_move_flip(ts_vesicle *v, int32_t b, ts_rng *rng, ts_move_info *info);
+/* The same with the uniform u for Metropolis given (as ts_move_vertex_by). */
+ts_move_result ts_move_flip_u(ts_vesicle *v, int32_t b, double u, ts_move_info *info);
 
 /* The outcome of a flip of b decided by the cached cheap tests alone (v->bflip: valence, then the new
  * bond's length): TS_REJ_VALENCE, TS_REJ_BOND_LENGTH, or TS_MOVE_ACCEPTED if the attempt goes on. */
@@ -47,6 +49,5 @@ static inline void ts_move_flip_sweep(ts_vesicle *v, int32_t b, ts_rng *rng)
     v->count.flip_attempts++;
     v->count.flip_result[r]++;
 }
-ts_move_result ts_move_flip_u(ts_vesicle *v, int32_t b, double u, ts_move_info *info);
 
 #endif
