@@ -85,6 +85,25 @@ static int is_output_name(const char *name, const ts_cli *c)
     return strncmp(name, "timestep_", 9) == 0 && n > 4 && strcmp(name + n - 4, ".vtu") == 0;
 }
 
+/* A flat substrate farther below the starting vesicle than the adhesion range: nothing adheres until
+ * the vesicle happens to reach it (it has no weight). Typically a tape written for a larger nshell
+ * run with -c nshell=... (examples/README.md). A note, not an error: it may be intended. */
+static void note_far_substrate(const ts_vesicle *v, const char *tape_path, FILE *err)
+{
+    const ts_params *p = &v->p;
+    if (!p->adhesion_on || (p->adhesion_model != TS_ADH_STEP && p->adhesion_model != TS_ADH_PARABOLIC)) return;
+    double zmin = v->m.x[0][2];
+    for (int32_t i = 1; i < v->m.nv; i++)
+        if (v->m.x[i][2] < zmin) zmin = v->m.x[i][2];
+    const double gap = zmin - p->z_adhesion;
+    if (gap > p->adhesion_cutoff)
+        fprintf(err,
+                "%s: note: z_adhesion = %g is %.3g below the lowest vertex of the starting vesicle "
+                "(z = %.4g), beyond adhesion_cutoff = %g: nothing adheres until the vesicle reaches the "
+                "substrate; for this nshell a z_adhesion just below %.4g starts it in contact\n",
+                tape_path, p->z_adhesion, gap, zmin, p->adhesion_cutoff, zmin);
+}
+
 /* Does DIR hold outputs of an earlier run? */
 static int has_outputs(const ts_cli *c)
 {
@@ -363,6 +382,7 @@ static int run(const ts_cli *cli, ts_tape *tape)
             goto out;
         }
         if (!cli->restore_vtk || v.V0 <= 0) ts_vesicle_set_targets(&v);
+        note_far_substrate(&v, tape->path, stderr);
         meta.seed = p->seed;
         meta.inititer = p->inititer;
         meta.next_iteration = 0;

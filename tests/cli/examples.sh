@@ -68,6 +68,8 @@ for tape in "$src"/examples/*.tape; do
     "$exe" --tape "$tape" -d "$tmp/$name" -c "$o" >"$tmp/$name.out" 2>"$tmp/$name.err"; rc=$?
     [ $rc -eq 0 ] || fail "$name: exit $rc: $(cat "$tmp/$name.err")"
     if grep -q 'error' "$tmp/$name.err"; then fail "$name: $(cat "$tmp/$name.err")"; fi
+    # the substrate moved under the small vesicle is in contact: no far-substrate note
+    if grep -q 'z_adhesion = .* below the lowest vertex' "$tmp/$name.err"; then fail "$name: $(cat "$tmp/$name.err")"; fi
     for f in timestep_000000.vtu timestep_000001.vtu output.pvd statistics.csv; do
         [ -s "$tmp/$name/$f" ] || fail "$name: no $f"
     done
@@ -77,6 +79,13 @@ for tape in "$src"/examples/*.tape; do
     count=$((count + 1))
 done
 [ $count -ge 10 ] || fail "only $count example tapes"
+
+# the Fig. 8 tape at a smaller nshell without moving its substrate: a note that names the tape, the
+# gap and the z_adhesion that would start it in contact; the run itself goes on (exit 0)
+"$exe" --tape "$src/examples/fig8-adhesion-universal.tape" -d "$tmp/far" -c "$opts" >/dev/null 2>"$tmp/far.err" ||
+    fail "far substrate: exit $?: $(cat "$tmp/far.err")"
+grep -q "fig8-adhesion-universal.tape: note: z_adhesion = -18.93 is 16.4 below the lowest vertex of the starting vesicle (z = -2.524)" \
+    "$tmp/far.err" || fail "far substrate note: $(cat "$tmp/far.err")"
 
 # a species tape with a bad override: exit 2, the message, no output folder
 "$exe" --tape "$src/examples/fig8-adhesion-universal.tape" -d "$tmp/bad" -c "$opts,count=5" \
