@@ -25,16 +25,15 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 
 "$TB" --scenario features --nshell "$NSHELL" >"$tmp/timing.csv"
-nv=$((5 * NSHELL * NSHELL + 2))
 echo "scenario,nshell,N,sweeps_per_s_median,ns_per_vertex_sweep,vertex_acceptance,flip_acceptance,instructions,instructions_per_vertex_sweep" >"$out/features.csv"
+if command -v valgrind >/dev/null 2>&1; then
+  BUILD="$BUILD" bench/instructions.sh "$NSHELL" $(tail -n +2 "$tmp/timing.csv" | cut -d, -f1) >"$tmp/ir.csv"
+else
+  : >"$tmp/ir.csv"
+fi
 tail -n +2 "$tmp/timing.csv" | while IFS=, read -r sc ns n _ _ med _ _ nsv va fa _; do
-  ir= irv=
-  if command -v valgrind >/dev/null 2>&1; then
-    valgrind --tool=callgrind --toggle-collect=ts_sweep --callgrind-out-file="$tmp/cg.out" \
-      "$TB" --scenario "$sc" --nshell "$NSHELL" --reps 1 --sweeps 60 --warmup 60 --no-fork >/dev/null 2>&1
-    ir=$(sed -n 's/^summary: *//p' "$tmp/cg.out" | head -n 1)
-    irv=$(awk -v i="$ir" -v n="$nv" 'BEGIN { printf "%.2f", i / (120 * n) }')
-  fi
+  row=$(grep "^$sc," "$tmp/ir.csv" || true)
+  ir=$(echo "$row" | cut -s -d, -f4) irv=$(echo "$row" | cut -s -d, -f5)
   echo "$sc,$ns,$n,$med,$nsv,$va,$fa,$ir,$irv" >>"$out/features.csv"
 done
 cat "$out/features.csv"
