@@ -98,27 +98,19 @@ static void s_adhesion(ts_params *p, int32_t nv)
  * no CMC. Its cost and its trajectory must be those of `passive`. */
 static void s_off_all(ts_params *p, int32_t nv)
 {
-    s_passive(p, nv);
+    s_adhesion(p, nv); /* the substrate of `adhesion` */
+    s_vicsek(p, nv);   /* the CMC settings of `vicsek` */
+    p->ncmc = 0;       /* but no CMC, and every switch off */
+    p->adhesion_on = false;
     p->pressure_on = false;
     p->pressure = 0.5;
     p->stretch_on = false;
     p->xkA0 = 1.0;
     p->constarea = 0;
     p->constvol = 0;
-    p->adhesion_on = false;
-    p->adhesion_model = TS_ADH_STEP;
-    p->adhesion_strength = 0.25;
-    p->adhesion_cutoff = 1.0;
-    p->z_adhesion = -10.0;
     p->curvature_model = 0;
     p->prevent_obtuse = false;
     p->force_balance_z = false;
-    p->c0 = 1.0; /* CMC settings, but ncmc = 0 */
-    p->w = 1.0;
-    p->f = 1.0;
-    p->force_model = TS_FORCE_VICSEK;
-    p->vicsek_strength = 0.5;
-    p->vicsek_radius = 30.0;
 }
 
 /* One feature on at a time, on the passive membrane, to show what each one costs. */
