@@ -12,15 +12,7 @@ set -eu
 cd "$(dirname "$0")/.."
 BUILD=${BUILD:-build-bench}
 
-cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Release -DTS_BUILD_BENCHMARKS=ON >/dev/null
-cmake --build "$BUILD" -j "$(getconf _NPROCESSORS_ONLN 2>/dev/null || echo 2)" --target ts_bench >/dev/null
-
-model=$(sed -n 's/^model name[[:space:]]*:[[:space:]]*//p' /proc/cpuinfo 2>/dev/null | head -n 1)
-[ -n "$model" ] || model=unknown-cpu
-cores=$(getconf _NPROCESSORS_ONLN 2>/dev/null || echo 1)
-machine=${MACHINE:-$(printf '%s-%s-%sc' "$(uname -m)" "$model" "$cores" | tr -cs 'A-Za-z0-9_.-' '-' | sed 's/-*$//')}
-out=bench/results/$machine
-mkdir -p "$out"
+. bench/setup.sh
 
 {
     echo "machine: $machine"
