@@ -16,4 +16,12 @@
 #define TS_HOT
 #endif
 
+/* TS_INLINE: a kernel that must be inlined into each hot caller (and so into each of its versions),
+ * whatever GCC's size heuristics say. */
+#if defined(__GNUC__) || defined(__clang__)
+#define TS_INLINE static inline __attribute__((always_inline))
+#else
+#define TS_INLINE static inline
+#endif
+
 #endif

@@ -4,6 +4,8 @@
 #ifndef TS_CORE_ENERGY_H
 #define TS_CORE_ENERGY_H
 
+#include <math.h>
+
 #include "vesicle.h"
 
 typedef struct ts_energy {
@@ -15,18 +17,30 @@ typedef struct ts_energy {
     double total;
 } ts_energy;
 
-/* Bending energy of vertex i from its cached curvature (call after ts_geom_vertex). Inline: the
- * vertex move calls it for the moved vertex and each ring neighbour. */
-static inline double ts_energy_bending(const ts_vesicle *v, int32_t i)
+/* Bending energy of vertex i with area a, integrated curvature curv and Gaussian curvature gauss
+ * (read only with curvature_model 1/2). Inline: the vertex move calls it for the trial state of the
+ * moved vertex and each ring neighbour. */
+static inline double ts_energy_bending_of(const ts_vesicle *v, int32_t i, double a, double curv, double gauss)
 {
-    double a = v->area[i];
-    double d = v->curv[i] / a - v->c0[i];
+    double d = curv / a - v->c0[i];
     double e = 0.5 * v->kappa[i] * d * d * a;
     /* Excess Gaussian modulus, CMC only (reference §3.1, models 1 and 2). */
     if ((v->p.curvature_model == 1 || v->p.curvature_model == 2) && (v->type[i] & TS_TYPE_ANISOTROPIC) &&
         v->kappa2[i] != 0.0)
-        e += v->kappa2[i] * v->gauss[i] * a;
+        e += v->kappa2[i] * gauss * a;
     return e;
+}
+
+/* Bending energy of vertex i from its cached curvature (call after ts_geom_vertex). */
+static inline double ts_energy_bending(const ts_vesicle *v, int32_t i)
+{
+    return ts_energy_bending_of(v, i, v->area[i], v->curv[i], v->gauss[i]);
+}
+
+/* True if vertex i exerts an active force (ts_energy_force_direction returns true exactly then). */
+static inline bool ts_energy_force_on(const ts_vesicle *v, int32_t i)
+{
+    return (v->type[i] & TS_TYPE_ACTIVE) && !(fabs(v->f[i]) < 1e-15);
 }
 
 /* Binding energy of a bond between vertices a and b (bond_model 0 or 1). */

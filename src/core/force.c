@@ -127,7 +127,7 @@ static inline bool inhibits(const ts_vesicle *v, int32_t j)
 
 bool ts_energy_force_direction(const ts_vesicle *v, int32_t i, double dir[3])
 {
-    if (!(v->type[i] & TS_TYPE_ACTIVE) || fabs(v->f[i]) < 1e-15) return false;
+    if (!ts_energy_force_on(v, i)) return false;
     const ts_mesh *m = &v->m;
     const ts_species *sp = &v->p.species[v->species[i]];
     const double *n = v->normal[i];

@@ -4,8 +4,9 @@
  * triangles: triangle (i, a, b) adds cot(b)/2 (x_a - x_i) + cot(a)/2 (x_b - x_i) to the curvature
  * vector and (cot(b) |x_a - x_i|^2 + cot(a) |x_b - x_i|^2)/8 to the circumcentric dual area, which is
  * the reference's per-edge sum regrouped. Each triangle caches these contributions for its three
- * corners (v->tcorner), so a vertex's curvature is a sum over its star in ring order, and a vertex move
- * recomputes only the triangles it changes (docs/performance.md). The other schemes are in schemes.c
+ * corners in fixed point (v->tfix), so a vertex's curvature is an exact integer sum over its star
+ * (v->vfix), and a vertex move recomputes only the triangles it changes and updates the sums of the
+ * ring by their differences (docs/performance.md). The other schemes are in schemes.c
  * (docs/physics.md, "Curvature schemes"). */
 #include "geometry.h"
 
@@ -13,20 +14,30 @@
 
 #include "schemes.h"
 
-void ts_geom_triangle(ts_vesicle *v, int32_t t)
+void ts_geom_fix_saturate(double r[4][4])
+{
+    for (int k = 0; k < 4; k++)
+        for (int l = 0; l < 4; l++) {
+            const double e = r[k][l];
+            r[k][l] = e != e ? 0.0 : e > TS_FIX_LIMIT ? TS_FIX_LIMIT : e < -TS_FIX_LIMIT ? -TS_FIX_LIMIT : e;
+        }
+}
+
+bool ts_geom_triangle(ts_vesicle *v, int32_t t)
 {
     const int32_t *T = v->m.tri[t];
     ts_tri_geom g;
     const bool angles = ts_geom_needs_angles(v);
-    ts_geom_tri_compute(v->m.x[T[0]], v->m.x[T[1]], v->m.x[T[2]], angles, &g, v->tcorner[t]);
+    const bool ok = ts_geom_tri_compute(v->m.x[T[0]], v->m.x[T[1]], v->m.x[T[2]], angles, &g, &v->tfix[t], v->tafix[t]);
     memcpy(v->tnormal[t], g.normal, sizeof g.normal);
     v->tarea[t] = g.area;
     v->tvol[t] = g.vol;
     memcpy(v->tcot[t], g.cot, sizeof g.cot);
     if (angles) memcpy(v->tangle[t], g.angle, sizeof g.angle);
+    return ok;
 }
 
-/* Cotangent scheme with the circumcentric dual area (REF §3.1): the star sums in ring order. */
+/* Cotangent scheme with the circumcentric dual area (REF §3.1): the star sums, exact in fixed point. */
 static void vertex_cotan(ts_vesicle *v, int32_t i)
 {
     const ts_mesh *m = &v->m;
@@ -34,19 +45,21 @@ static void vertex_cotan(ts_vesicle *v, int32_t i)
     const int32_t *star = m->star[i];
     const bool angles_on = ts_geom_needs_angles(v);
     uint8_t *sc = v->scorner[i];
-    ts_star_acc acc;
-    ts_star_acc_init(&acc);
-    double angles = 0;
+    ts_star_fix S = {{0}};
     for (int j = 0; j < nn; j++) {
         const int32_t t = star[j];
         const int c = ts_geom_corner_of(m->tri[t], i);
         sc[j] = (uint8_t)c;
-        ts_star_acc_add(&acc, v->tcorner[t][c], v->tnormal[t]);
-        if (angles_on) angles += v->tangle[t][c];
+        for (int l = 0; l < 4; l++) {
+            S.s[l] += v->tfix[t].rows[c][l];
+            S.s[4 + l] += v->tfix[t].rows[3][l];
+        }
+        if (angles_on) S.s[7] += v->tafix[t][c];
     }
-    double h[3], area, ns[3];
-    ts_star_acc_get(&acc, h, &area, ns);
-    ts_geom_vertex_finish(v, i, h, area, ns, angles);
+    v->vfix[i] = S;
+    ts_vtx_geom g;
+    ts_geom_vertex_eval(&S, angles_on, &g);
+    ts_geom_vertex_store(v, i, &g, angles_on);
 }
 
 void ts_geom_vertex(ts_vesicle *v, int32_t i)

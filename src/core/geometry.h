@@ -10,7 +10,10 @@
 
 #include <math.h>
 #include <stdbool.h>
+#include <stdint.h>
+#include <string.h>
 
+#include "target.h"
 #include "vesicle.h"
 
 /* Everything cached per triangle, computed from its three corner positions. */
@@ -62,12 +65,112 @@ static inline double ts_geom_tri_vol(const double *a, const double *b, const dou
     return -ts_geom_dot3(a, bxc) / 6.0;
 }
 
-/* Triangle (a, b, c) in this corner order: normal, area, volume, cotangents (angles if asked for),
- * and the rows of its three corners, rows[k] for vertex T[k] with (i, a, b) = (T[k], T[k+1], T[k+2]).
- * The corners share the edges: for corner 1, x_a - x_b = -(b - a), and so on. Negation is exact in
- * IEEE arithmetic, so each row has the bits of the same formula evaluated from the positions. */
-static inline void ts_geom_tri_compute(const double *a, const double *b, const double *c, bool angles,
-                                       ts_tri_geom *g, double rows[3][4])
+/* Star sums in fixed point. A vertex's curvature vector, dual area, normal sum and angle sum are sums
+ * over its star of per-triangle contributions. They are stored and added as integers in units of
+ * 2^-TS_FIX_BITS, so a sum is exact: it does not depend on the order of its terms, and a vertex move
+ * can update a neighbour's sum by the change of the two triangles it shares with the moved vertex
+ * instead of re-adding the whole star, with the bits of a recomputation (docs/physics.md, "Numerics").
+ * A contribution is rounded once, to the nearest multiple of 2^-40 (9.1e-13). ts_geom_tri_compute
+ * accepts a triangle only if each of its contributions is below TS_FIX_LIMIT = 2^7 in magnitude, so a
+ * sum of at most TS_MAX_VALENCE of them stays below 2^51 units, where the conversions below are exact. */
+#define TS_FIX_BITS 40
+#define TS_FIX_SCALE ((double)(INT64_C(1) << TS_FIX_BITS))
+#define TS_FIX_LIMIT 0x1p7
+#define TS_FIX_MAGIC 0x1.8p52                     /* 1.5 * 2^52 */
+#define TS_FIX_MAGIC_BITS INT64_C(0x4338000000000000) /* its IEEE bits */
+
+/* Four lanes at a time: x * 2^40 rounded to the nearest integer (|x| < 2^11), and back (|q| < 2^51).
+ * Adding 1.5 * 2^52 to a double below 2^51 in magnitude leaves the integer in the low mantissa bits
+ * (the addition rounds to nearest even), so the conversion is an addition and an integer subtraction
+ * of the bits, and the way back the reverse; both are exact on integers. With GCC's vector types they
+ * compile to AVX2 or SSE2 instructions; the scalar fallback computes the same values. */
+#if defined(__GNUC__) || defined(__clang__)
+#define TS_FIX_VECTOR 1
+typedef double ts_v4d __attribute__((vector_size(32)));
+typedef int64_t ts_v4i __attribute__((vector_size(32)));
+#endif
+
+TS_INLINE void ts_fix4(const double x[4], int64_t q[4])
+{
+#ifdef TS_FIX_VECTOR
+    ts_v4d a;
+    memcpy(&a, x, sizeof a);
+    a = a * TS_FIX_SCALE + TS_FIX_MAGIC;
+    ts_v4i b = (ts_v4i)a - TS_FIX_MAGIC_BITS;
+    memcpy(q, &b, sizeof b);
+#else
+    for (int l = 0; l < 4; l++) {
+        double y = x[l] * TS_FIX_SCALE + TS_FIX_MAGIC;
+        int64_t b;
+        memcpy(&b, &y, sizeof b);
+        q[l] = b - TS_FIX_MAGIC_BITS;
+    }
+#endif
+}
+
+TS_INLINE void ts_unfix4(const int64_t q[4], double x[4])
+{
+#ifdef TS_FIX_VECTOR
+    ts_v4i b;
+    memcpy(&b, q, sizeof b);
+    b = b + TS_FIX_MAGIC_BITS;
+    ts_v4d a = ((ts_v4d)b - TS_FIX_MAGIC) * (1.0 / TS_FIX_SCALE);
+    memcpy(x, &a, sizeof a);
+#else
+    for (int l = 0; l < 4; l++) x[l] = (double)q[l] * (1.0 / TS_FIX_SCALE);
+#endif
+}
+
+/* s = a + (b - c) + (d - e), four int64 lanes (the order of integer additions does not matter) */
+TS_INLINE void ts_fix4_update(int64_t s[4], const int64_t a[4], const int64_t b[4], const int64_t c[4],
+                              const int64_t d[4], const int64_t e[4])
+{
+#ifdef TS_FIX_VECTOR
+    ts_v4i va, vb, vc, vd, ve;
+    memcpy(&va, a, sizeof va);
+    memcpy(&vb, b, sizeof vb);
+    memcpy(&vc, c, sizeof vc);
+    memcpy(&vd, d, sizeof vd);
+    memcpy(&ve, e, sizeof ve);
+    va = va + (vb - vc) + (vd - ve);
+    memcpy(s, &va, sizeof va);
+#else
+    for (int l = 0; l < 4; l++) s[l] = a[l] + (b[l] - c[l]) + (d[l] - e[l]);
+#endif
+}
+
+/* s += a, four int64 lanes */
+TS_INLINE void ts_fix4_add(int64_t s[4], const int64_t a[4])
+{
+#ifdef TS_FIX_VECTOR
+    ts_v4i vs, va;
+    memcpy(&vs, s, sizeof vs);
+    memcpy(&va, a, sizeof va);
+    vs = vs + va;
+    memcpy(s, &vs, sizeof vs);
+#else
+    for (int l = 0; l < 4; l++) s[l] += a[l];
+#endif
+}
+
+/* Clamp the entries of a degenerate triangle to [-TS_FIX_LIMIT, TS_FIX_LIMIT] (NaN to 0), so that its
+ * fixed-point values are defined. */
+void ts_geom_fix_saturate(double r[4][4]);
+
+/* Per triangle: rows[k] = corner k's curvature vector (0..2) and dual area (3); rows[3] = the inward
+ * unit normal (0..2) and 0. */
+typedef struct ts_tri_fix {
+    int64_t rows[4][4];
+} ts_tri_fix;
+
+/* Triangle (a, b, c) in this corner order: normal, area, volume, cotangents (angles if asked for), and
+ * the fixed-point contributions of its three corners, f->rows[k] for vertex T[k] with (i, a, b) =
+ * (T[k], T[k+1], T[k+2]), of its normal, and (with angles) of its corner angles, afix[k]. Returns false
+ * if the triangle is too close to degenerate for the contributions to be bounded by TS_FIX_LIMIT (or
+ * is NaN): then f holds saturated values, and a move that would create the triangle is rejected as
+ * non-finite. */
+TS_INLINE bool ts_geom_tri_compute(const double *a, const double *b, const double *c, bool angles,
+                                       ts_tri_geom *g, ts_tri_fix *f, int64_t afix[3])
 {
     double ab[3], ac[3], bc[3];
     ts_geom_sub3(b, a, ab);
@@ -88,78 +191,43 @@ static inline void ts_geom_tri_compute(const double *a, const double *b, const d
     g->cot[0] = dab * inv;
     g->cot[1] = dbb * inv;
     g->cot[2] = dcc * inv;
-    if (angles) {
-        g->angle[0] = atan2(len, dab);
-        g->angle[1] = atan2(len, dbb);
-        g->angle[2] = atan2(len, dcc);
-    }
     double nab[3] = {-ab[0], -ab[1], -ab[2]}, nac[3] = {-ac[0], -ac[1], -ac[2]}, nbc[3] = {-bc[0], -bc[1], -bc[2]};
-    /* each squared edge length serves two corners; |-e|^2 has the bits of |e|^2 */
     const double lab = ts_geom_dot3(ab, ab), lac = ts_geom_dot3(ac, ac), lbc = ts_geom_dot3(bc, bc);
-    ts_geom_corner_row(ab, ac, lab, lac, g->cot[1], g->cot[2], rows[0]);   /* i = a: b - a, c - a */
-    ts_geom_corner_row(bc, nab, lbc, lab, g->cot[2], g->cot[0], rows[1]);  /* i = b: c - b, a - b */
-    ts_geom_corner_row(nac, nbc, lac, lbc, g->cot[0], g->cot[1], rows[2]); /* i = c: a - c, b - c */
+    double r[4][4];
+    ts_geom_corner_row(ab, ac, lab, lac, g->cot[1], g->cot[2], r[0]);   /* i = a: b - a, c - a */
+    ts_geom_corner_row(bc, nab, lbc, lab, g->cot[2], g->cot[0], r[1]);  /* i = b: c - b, a - b */
+    ts_geom_corner_row(nac, nbc, lac, lbc, g->cot[0], g->cot[1], r[2]); /* i = c: a - c, b - c */
+    r[3][0] = g->normal[0];
+    r[3][1] = g->normal[1];
+    r[3][2] = g->normal[2];
+    r[3][3] = 0.0;
+    /* |cot| <= lmax / len with lmax the largest squared edge, and |edge| <= sqrt(lmax), so every row
+     * entry is at most (lmax^2 + 1) / len; normals are at most 1 */
+    double lmax = lab > lac ? lab : lac;
+    lmax = lmax > lbc ? lmax : lbc;
+    const bool ok = lmax * lmax + 1.0 < len * TS_FIX_LIMIT;
+    if (!ok) ts_geom_fix_saturate(r);
+    for (int k = 0; k < 4; k++) ts_fix4(r[k], f->rows[k]);
+    if (angles) {
+        double an[4] = {atan2(len, dab), atan2(len, dbb), atan2(len, dcc), 0.0};
+        int64_t aq[4];
+        ts_fix4(an, aq);
+        memcpy(g->angle, an, sizeof g->angle);
+        memcpy(afix, aq, sizeof(int64_t) * 3);
+    }
+    return ok;
 }
 
-/* Star sums of a vertex (curvature vector, dual area, sum of inward normals), accumulated slot by
- * slot in ring order. With SSE2 two lanes are added at once; every lane is the same IEEE sum in the
- * same order as the scalar code, so the bits do not depend on the path. */
-#if defined(__SSE2__)
-#include <emmintrin.h>
-typedef struct ts_star_acc {
-    __m128d h01, h2a, n01, n2;
-} ts_star_acc;
+/* Star sums of a vertex in fixed point: lanes 0-2 curvature vector, 3 dual area, 4-6 sum of inward
+ * triangle normals, 7 angle sum (with angles only). */
+typedef struct ts_star_fix {
+    int64_t s[8];
+} ts_star_fix;
 
-static inline void ts_star_acc_init(ts_star_acc *a)
-{
-    a->h01 = a->h2a = a->n01 = a->n2 = _mm_setzero_pd();
-}
-
-static inline void ts_star_acc_add(ts_star_acc *a, const double row[4], const double n[3])
-{
-    a->h01 = _mm_add_pd(a->h01, _mm_loadu_pd(row));
-    a->h2a = _mm_add_pd(a->h2a, _mm_loadu_pd(row + 2));
-    a->n01 = _mm_add_pd(a->n01, _mm_loadu_pd(n));
-    a->n2 = _mm_add_sd(a->n2, _mm_load_sd(n + 2));
-}
-
-static inline void ts_star_acc_get(const ts_star_acc *a, double h[3], double *area, double ns[3])
-{
-    double t[2];
-    _mm_storeu_pd(h, a->h01);
-    _mm_storeu_pd(t, a->h2a);
-    h[2] = t[0];
-    *area = t[1];
-    _mm_storeu_pd(ns, a->n01);
-    ns[2] = _mm_cvtsd_f64(a->n2);
-}
-#else
-typedef struct ts_star_acc {
-    double h[3], area, n[3];
-} ts_star_acc;
-
-static inline void ts_star_acc_init(ts_star_acc *a)
-{
-    a->h[0] = a->h[1] = a->h[2] = a->area = a->n[0] = a->n[1] = a->n[2] = 0.0;
-}
-
-static inline void ts_star_acc_add(ts_star_acc *a, const double row[4], const double n[3])
-{
-    a->h[0] += row[0];
-    a->h[1] += row[1];
-    a->h[2] += row[2];
-    a->area += row[3];
-    a->n[0] += n[0];
-    a->n[1] += n[1];
-    a->n[2] += n[2];
-}
-
-static inline void ts_star_acc_get(const ts_star_acc *a, double h[3], double *area, double ns[3])
-{
-    h[0] = a->h[0], h[1] = a->h[1], h[2] = a->h[2], *area = a->area;
-    ns[0] = a->n[0], ns[1] = a->n[1], ns[2] = a->n[2];
-}
-#endif
+/* A vertex's cached geometry (what a vertex move computes for the trial state). */
+typedef struct ts_vtx_geom {
+    double area, curv, gauss, normal[3];
+} ts_vtx_geom;
 
 /* Index (0, 1, 2) of vertex i in triangle T (i must be a corner). */
 static inline int ts_geom_corner_of(const int32_t *T, int32_t i)
@@ -167,41 +235,45 @@ static inline int ts_geom_corner_of(const int32_t *T, int32_t i)
     return (T[1] == i) + 2 * (T[2] == i); /* branch-free; 0 if T[0] == i */
 }
 
-/* From the star sums (curvature vector h, dual area, sum of inward triangle normals ns, angle sum) to
- * the vertex cache, in two parts that the vertex move may run at different times: area, signed
- * integrated curvature and Gaussian curvature; then the outward normal. */
-static inline void ts_geom_vertex_finish_curv(ts_vesicle *v, int32_t i, const double h[3], double area,
-                                              const double ns[3], double angles)
+/* From the star sums to the vertex geometry: dual area, signed integrated curvature (+|h| if ns . h
+ * >= 0, else -|h|), Gaussian curvature (only with angles) and the outward unit normal. */
+TS_INLINE void ts_geom_vertex_eval(const ts_star_fix *S, bool angles_on, ts_vtx_geom *g)
 {
+    double h[4], ns[4];
+    ts_unfix4(S->s, h);
+    ts_unfix4(S->s + 4, ns);
+    const double area = h[3];
     double hl = sqrt(ts_geom_dot3(h, h));
     /* s = +1 if ns . h >= 0, else -1 (also for NaN), without a branch */
     double s = 1.0 - 2.0 * (double)!(ts_geom_dot3(ns, h) >= 0);
-    v->area[i] = area;
-    v->curv[i] = s * hl;
-    if (ts_geom_needs_angles(v)) v->gauss[i] = (2.0 * 3.14159265358979323846 - angles) / area;
+    g->area = area;
+    g->curv = s * hl;
+    g->gauss = 0.0;
+    if (angles_on) g->gauss = (2.0 * 3.14159265358979323846 - ns[3]) / area;
+    double ninv = -1.0 / sqrt(ts_geom_dot3(ns, ns));
+    g->normal[0] = ns[0] * ninv;
+    g->normal[1] = ns[1] * ninv;
+    g->normal[2] = ns[2] * ninv;
 }
 
-static inline void ts_geom_vertex_finish_normal(ts_vesicle *v, int32_t i, const double ns[3])
+/* Write a vertex geometry into the caches of vertex i. */
+static inline void ts_geom_vertex_store(ts_vesicle *v, int32_t i, const ts_vtx_geom *g, bool angles_on)
 {
-    double nl = sqrt(ts_geom_dot3(ns, ns));
-    v->normal[i][0] = -ns[0] / nl;
-    v->normal[i][1] = -ns[1] / nl;
-    v->normal[i][2] = -ns[2] / nl;
+    v->area[i] = g->area;
+    v->curv[i] = g->curv;
+    if (angles_on) v->gauss[i] = g->gauss;
+    v->normal[i][0] = g->normal[0];
+    v->normal[i][1] = g->normal[1];
+    v->normal[i][2] = g->normal[2];
 }
 
-static inline void ts_geom_vertex_finish(ts_vesicle *v, int32_t i, const double h[3], double area,
-                                         const double ns[3], double angles)
-{
-    ts_geom_vertex_finish_curv(v, i, h, area, ns, angles);
-    ts_geom_vertex_finish_normal(v, i, ns);
-}
-
-/* Recompute normal, area, volume, cotangents, corner rows (and angles if needed) of triangle t. */
-void ts_geom_triangle(ts_vesicle *v, int32_t t);
+/* Recompute normal, area, volume, cotangents, fixed-point contributions (and angles if needed) of
+ * triangle t. Returns false if the triangle is degenerate (ts_geom_tri_compute). */
+bool ts_geom_triangle(ts_vesicle *v, int32_t t);
 
 /* The curvature scheme: recompute area, integrated curvature, Gaussian curvature and outward normal of
  * vertex i from its star's cached triangle data (ts_geom_triangle first for any triangle that changed);
- * also refreshes v->scorner[i]. Dispatches on v->p.scheme. */
+ * also refreshes v->scorner[i] and the star sums v->vfix[i]. Dispatches on v->p.scheme. */
 void ts_geom_vertex(ts_vesicle *v, int32_t i);
 
 #endif

@@ -2,15 +2,13 @@
  * moves: vertex move (reference-model.md §5) and bond flip (§6). Hard rejections come first and are
  * cheap; no move allocates.
  *
- * The vertex move (cotangent scheme) evaluates the trial state without touching the triangle caches:
- * the nn star triangles, with their corner rows, are computed into stack buffers; vertex i sums them,
- * and each ring neighbour re-sums its star from the cached corner rows (v->tcorner) with its two
- * slots shared with i taken from the buffers. Only the per-vertex caches of i and its ring are written
- * in place (the force direction reads the trial normals from v->normal); they are backed up and
- * restored on rejection, and the triangle buffers are committed on acceptance. Every floating-point
- * expression and summation order is that of a full recomputation (geometry.h), so the trajectory has
- * the same bits as the reference implementation kept below (v->reference_moves), which recomputes in
- * place and restores. docs/performance.md has the measurements. */
+ * The vertex move (cotangent scheme) evaluates the trial state without touching the caches: the nn
+ * star triangles, with their fixed-point contributions, are computed into stack buffers; vertex i sums
+ * them, and each ring neighbour's star sum is its cached sum plus the change of the two triangles it
+ * shares with i. The sums are integers (geometry.h), so this is exact and has the bits of a full
+ * recomputation, which the reference implementation kept below (v->reference_moves) does in place and
+ * undoes. Only for an active force are the trial normals put in place (and back on rejection); an
+ * accepted move commits the buffers. docs/performance.md has the measurements. */
 #include "moves.h"
 
 #include <math.h>
@@ -21,29 +19,6 @@
 #include "rng.h"
 #include "schemes.h"
 #include "target.h"
-
-typedef struct vtx_backup {
-    double area, curv, gauss, normal[3], ebend;
-} vtx_backup;
-
-/* gauss is only written with a curvature model that uses angles */
-static inline void save_vtx(const ts_vesicle *v, int32_t i, bool angles_on, vtx_backup *b)
-{
-    b->area = v->area[i];
-    b->curv = v->curv[i];
-    if (angles_on) b->gauss = v->gauss[i];
-    memcpy(b->normal, v->normal[i], sizeof b->normal);
-    b->ebend = v->ebend[i];
-}
-
-static inline void load_vtx(ts_vesicle *v, int32_t i, bool angles_on, const vtx_backup *b)
-{
-    v->area[i] = b->area;
-    v->curv[i] = b->curv;
-    if (angles_on) v->gauss[i] = b->gauss;
-    memcpy(v->normal[i], b->normal, sizeof b->normal);
-    v->ebend[i] = b->ebend;
-}
 
 /* Metropolis with the reference's draw rule: a uniform is drawn only when dE >= 0. u_fixed >= 0
  * replaces the draw (tests). */
@@ -156,8 +131,16 @@ static inline ts_move_result vertex_decide(ts_vesicle *v, int32_t i, const doubl
     return TS_MOVE_ACCEPTED;
 }
 
+/* A trial triangle too close to degenerate for the star sums (geometry.h): the energy change is
+ * undefined, the move is rejected as non-finite. */
+static inline ts_move_result reject_degenerate(ts_move_info *info)
+{
+    if (info) info->dE = NAN;
+    return TS_REJ_NONFINITE;
+}
+
 /* Fast path, cotangent scheme. The vertex is at its trial position; returns the outcome and leaves
- * the caches accepted or restored (the caller restores the position). */
+ * the caches accepted or untouched (the caller restores the position). */
 TS_HOT static ts_move_result vertex_eval_cotan(ts_vesicle *v, int32_t i, const double dx[3],
                                                const double xn[3], ts_rng *rng, double u_fixed,
                                                ts_move_info *info)
@@ -167,23 +150,23 @@ TS_HOT static ts_move_result vertex_eval_cotan(ts_vesicle *v, int32_t i, const d
     const ts_params *p = &v->p;
     const int nn = m->nn[i];
     const int32_t *ring = m->ring[i], *star = m->star[i];
+    const uint8_t *ci = v->scorner[i];
     const bool angles_on = ts_geom_needs_angles(v);
     const double(*x)[3] = (const double(*)[3])m->x;
 
-    /* Trial star triangles in their stored corner order, as a full recomputation computes them, with
-     * their corner rows. star[j] = (i, ring[j], ring[j+1]) up to rotation: corner ci[j] is i, the next
-     * corner ring[j], the one after ring[j+1]. */
+    /* Trial star triangles in their stored corner order, as a full recomputation computes them.
+     * star[j] = (i, ring[j], ring[j+1]) up to rotation: corner ci[j] is i, the next corner ring[j],
+     * the one after ring[j+1]. */
     ts_tri_geom tg[TS_MAX_VALENCE];
-    double rows[TS_MAX_VALENCE][3][4];
-    int ci[TS_MAX_VALENCE];
+    ts_tri_fix tf[TS_MAX_VALENCE];
+    int64_t taf[TS_MAX_VALENCE][3];
     double tstretch[TS_MAX_VALENCE];
     double dV = 0, dA = 0, dS = 0;
-    double nsum[TS_MAX_VALENCE + 1][3]; /* star normal sums of i and its ring */
+    bool ok = true;
     for (int j = 0; j < nn; j++) {
         const int32_t t = star[j];
         const int32_t *T = m->tri[t];
-        ts_geom_tri_compute(x[T[0]], x[T[1]], x[T[2]], angles_on, &tg[j], rows[j]);
-        ci[j] = v->scorner[i][j];
+        ok &= ts_geom_tri_compute(x[T[0]], x[T[1]], x[T[2]], angles_on, &tg[j], &tf[j], taf[j]);
         dV += tg[j].vol - v->tvol[t];
         dA += tg[j].area - v->tarea[t];
         if (p->stretch_on) {
@@ -191,75 +174,81 @@ TS_HOT static ts_move_result vertex_eval_cotan(ts_vesicle *v, int32_t i, const d
             dS += tstretch[j] - v->estretch[t];
         }
     }
+    if (!ok) return reject_degenerate(info);
 
-    vtx_backup vb[TS_MAX_VALENCE + 1];
+    /* Trial star sums: vertex i from its new triangles; ring neighbour k = ring[j] from its cached sum
+     * and the change of the two triangles it shares with i, star[j] (k at the corner after i) and
+     * star[j-1] (k at the corner before i). Integer sums, so both are exact (geometry.h). */
+    ts_star_fix S[TS_MAX_VALENCE + 1];
+    ts_vtx_geom g[TS_MAX_VALENCE + 1];
+    double eb[TS_MAX_VALENCE + 1];
     {
-        ts_star_acc acc;
-        ts_star_acc_init(&acc);
-        double h[3], area, angles = 0;
-        for (int j = 0; j < nn; j++) ts_star_acc_add(&acc, rows[j][ci[j]], tg[j].normal);
+        int64_t *s = S[0].s;
+        memset(s, 0, sizeof S[0]);
+        for (int j = 0; j < nn; j++) {
+            ts_fix4_add(s, tf[j].rows[ci[j]]);
+            ts_fix4_add(s + 4, tf[j].rows[3]);
+        }
         if (angles_on)
-            for (int j = 0; j < nn; j++) angles += tg[j].angle[ci[j]];
-        ts_star_acc_get(&acc, h, &area, nsum[0]);
-        save_vtx(v, i, angles_on, &vb[0]);
-        ts_geom_vertex_finish(v, i, h, area, nsum[0], angles);
-        v->ebend[i] = ts_energy_bending(v, i);
+            for (int j = 0; j < nn; j++) s[7] += taf[j][ci[j]];
     }
-    double dE = v->ebend[i] - vb[0].ebend;
-
-    /* Ring neighbour k = ring[j]: with q the position of i in k's ring, slot q of k is i's triangle
-     * star[j-1] = (k, i, ring_k[q+1]) and slot q-1 is star[j] = (k, ring_k[q-1], i); the other slots
-     * are unchanged and come from the cache. */
+    ts_geom_vertex_eval(&S[0], angles_on, &g[0]);
+    eb[0] = ts_energy_bending_of(v, i, g[0].area, g[0].curv, g[0].gauss);
+    double dE = eb[0] - v->ebend[i];
     for (int j = 0; j < nn; j++) {
         const int32_t k = ring[j];
         const int jm = j > 0 ? j - 1 : nn - 1;
-        const int nk = m->nn[k];
-        const int32_t *sk = m->star[k];
-        const uint8_t *ck = v->scorner[k];
-        const int qb = ts_mesh_ring_index(m, k, i), qa = qb > 0 ? qb - 1 : nk - 1;
-        const double *ha = rows[j][next3[ci[j]]], *na = tg[j].normal;
-        const double *hb = rows[jm][prev3[ci[jm]]], *nb = tg[jm].normal;
-        ts_star_acc acc;
-        ts_star_acc_init(&acc);
-        for (int q = 0; q < nk; q++) { /* selects, not branches: qa and qb are anywhere in the ring */
-            const double *hq = v->tcorner[sk[q]][ck[q]], *nq = v->tnormal[sk[q]];
-            hq = q == qa ? ha : hq;
-            nq = q == qa ? na : nq;
-            hq = q == qb ? hb : hq;
-            nq = q == qb ? nb : nq;
-            ts_star_acc_add(&acc, hq, nq);
-        }
-        double h[3], area, angles = 0;
-        ts_star_acc_get(&acc, h, &area, nsum[j + 1]);
-        if (angles_on) {
-            for (int q = 0; q < nk; q++)
-                angles += q == qa ? tg[j].angle[next3[ci[j]]]
-                          : q == qb ? tg[jm].angle[prev3[ci[jm]]]
-                                    : v->tangle[sk[q]][ck[q]];
-        }
-        save_vtx(v, k, angles_on, &vb[j + 1]);
-        ts_geom_vertex_finish(v, k, h, area, nsum[j + 1], angles);
-        v->ebend[k] = ts_energy_bending(v, k);
-        dE += v->ebend[k] - vb[j + 1].ebend;
+        const int ca = next3[ci[j]], cb = prev3[ci[jm]];
+        const int64_t *na = tf[j].rows[ca], *oa = v->tfix[star[j]].rows[ca];
+        const int64_t *nb = tf[jm].rows[cb], *ob = v->tfix[star[jm]].rows[cb];
+        const int64_t *nna = tf[j].rows[3], *ona = v->tfix[star[j]].rows[3];
+        const int64_t *nnb = tf[jm].rows[3], *onb = v->tfix[star[jm]].rows[3];
+        const int64_t *sk = v->vfix[k].s;
+        int64_t *s = S[j + 1].s;
+        ts_fix4_update(s, sk, na, oa, nb, ob);
+        ts_fix4_update(s + 4, sk + 4, nna, ona, nnb, onb);
+        if (angles_on) s[7] += (taf[j][ca] - v->tafix[star[j]][ca]) + (taf[jm][cb] - v->tafix[star[jm]][cb]);
+        ts_geom_vertex_eval(&S[j + 1], angles_on, &g[j + 1]);
+        eb[j + 1] = ts_energy_bending_of(v, k, g[j + 1].area, g[j + 1].curv, g[j + 1].gauss);
+        dE += eb[j + 1] - v->ebend[k];
     }
 
+    /* The active force's direction reads the trial normals of i and its ring from v->normal
+     * (reference §5.4 step 7): put them in place for it, and back if the move is rejected. */
+    const bool force_on = ts_energy_force_on(v, i);
+    double nold[TS_MAX_VALENCE + 1][3];
+    if (force_on)
+        for (int q = 0; q <= nn; q++) {
+            double *nq = v->normal[q == 0 ? i : ring[q - 1]];
+            memcpy(nold[q], nq, sizeof nold[q]);
+            memcpy(nq, g[q].normal, sizeof g[q].normal);
+        }
     vertex_extra ex;
     ts_move_result r = vertex_decide(v, i, dx, xn, dV, dA, dS, dE, rng, u_fixed, info, &ex);
     if (r != TS_MOVE_ACCEPTED) {
-        load_vtx(v, i, angles_on, &vb[0]);
-        for (int j = 0; j < nn; j++) load_vtx(v, ring[j], angles_on, &vb[j + 1]);
+        if (force_on)
+            for (int q = 0; q <= nn; q++) memcpy(v->normal[q == 0 ? i : ring[q - 1]], nold[q], sizeof nold[q]);
         return r;
     }
-    /* accept: commit the trial triangles */
+    /* accept: commit the trial triangles and vertices */
     for (int j = 0; j < nn; j++) {
         const int32_t t = star[j];
         memcpy(v->tnormal[t], tg[j].normal, sizeof tg[j].normal);
         v->tarea[t] = tg[j].area;
         v->tvol[t] = tg[j].vol;
         memcpy(v->tcot[t], tg[j].cot, sizeof tg[j].cot);
-        memcpy(v->tcorner[t], rows[j], sizeof rows[j]);
-        if (angles_on) memcpy(v->tangle[t], tg[j].angle, sizeof tg[j].angle);
+        v->tfix[t] = tf[j];
+        if (angles_on) {
+            memcpy(v->tangle[t], tg[j].angle, sizeof tg[j].angle);
+            memcpy(v->tafix[t], taf[j], sizeof taf[j]);
+        }
         if (p->stretch_on) v->estretch[t] = tstretch[j];
+    }
+    for (int q = 0; q <= nn; q++) {
+        const int32_t k = q == 0 ? i : ring[q - 1];
+        v->vfix[k] = S[q];
+        ts_geom_vertex_store(v, k, &g[q], angles_on);
+        v->ebend[k] = eb[q];
     }
     vertex_accept(v, i, dV, dA, &ex);
     return TS_MOVE_ACCEPTED;
@@ -278,12 +267,13 @@ static ts_move_result vertex_eval_reference(ts_vesicle *v, int32_t i, const doub
     double old_vol[TS_MAX_VALENCE], old_area[TS_MAX_VALENCE], old_stretch[TS_MAX_VALENCE];
     double old_ebend[TS_MAX_VALENCE + 1];
     double dV = 0, dA = 0, dS = 0;
+    bool ok = true;
     for (int j = 0; j < nn; j++) {
         int32_t t = star[j];
         old_vol[j] = v->tvol[t];
         old_area[j] = v->tarea[t];
         old_stretch[j] = v->estretch[t];
-        ts_geom_triangle(v, t);
+        ok &= ts_geom_triangle(v, t);
         dV += v->tvol[t] - old_vol[j];
         dA += v->tarea[t] - old_area[j];
         if (p->stretch_on) {
@@ -304,7 +294,7 @@ static ts_move_result vertex_eval_reference(ts_vesicle *v, int32_t i, const doub
         dE += v->ebend[k] - old_ebend[j + 1];
     }
     vertex_extra ex;
-    ts_move_result r = vertex_decide(v, i, dx, xn, dV, dA, dS, dE, rng, u_fixed, info, &ex);
+    ts_move_result r = ok ? vertex_decide(v, i, dx, xn, dV, dA, dS, dE, rng, u_fixed, info, &ex) : reject_degenerate(info);
     if (r != TS_MOVE_ACCEPTED) {
         m->x[i][0] = xo[0];
         m->x[i][1] = xo[1];
@@ -370,16 +360,13 @@ static inline void prefetch_vertex(const ts_vesicle *v, int32_t i)
     for (int j = 0; j < nn; j++) {
         const int32_t k = m->ring[i][j], t = m->star[i][j];
         __builtin_prefetch(m->x[k]);
-        __builtin_prefetch(m->ring[k]);
-        __builtin_prefetch(m->star[k]);
-        __builtin_prefetch(v->scorner[k]);
-        __builtin_prefetch(&v->area[k]);
-        __builtin_prefetch(&v->curv[k]);
-        __builtin_prefetch(v->normal[k]);
+        __builtin_prefetch(&v->vfix[k]);
         __builtin_prefetch(&v->ebend[k]);
+        __builtin_prefetch(&v->c0[k]);
+        __builtin_prefetch(&v->kappa[k]);
         __builtin_prefetch(m->tri[t]);
-        __builtin_prefetch(v->tcorner[t]);
-        __builtin_prefetch(v->tnormal[t]);
+        __builtin_prefetch(&v->tfix[t]);
+        __builtin_prefetch(&v->tfix[t].rows[2]);
         __builtin_prefetch(&v->tarea[t]);
         __builtin_prefetch(&v->tvol[t]);
     }
@@ -610,10 +597,9 @@ TS_HOT static ts_move_result flip(ts_vesicle *v, int32_t b, ts_rng *rng, double 
     replace3(m->tri[lm], it, kp); /* (kp, km, k) */
     replace3(m->tri[lp], k, km);  /* (it, km, kp) */
 
-    ts_geom_triangle(v, lm);
-    ts_geom_triangle(v, lp);
+    const bool ok = ts_geom_triangle(v, lm) & ts_geom_triangle(v, lp);
     if (ts_scheme_has_edges(v)) flip_edges(v, km, kp, quad);
-    double dE = 0;
+    double dE = ok ? 0.0 : NAN; /* a degenerate new triangle is rejected as non-finite */
     for (int q = 0; q < 4; q++) {
         ts_geom_vertex(v, quad[q]);
         v->ebend[quad[q]] = ts_energy_bending(v, quad[q]);

@@ -40,9 +40,13 @@ int ts_vesicle_alloc(ts_vesicle *v, const ts_params *p, int32_t nv)
     v->tvol = calloc(nt, sizeof(double));
     v->tcot = calloc(nt, sizeof *v->tcot);
     v->tangle = calloc(nt, sizeof *v->tangle);
-    /* 32-byte corner rows on 32-byte boundaries (aligned_alloc needs a multiple of the alignment) */
-    v->tcorner = aligned_alloc(32, nt * sizeof *v->tcorner);
-    if (v->tcorner) memset(v->tcorner, 0, nt * sizeof *v->tcorner);
+    /* fixed-point rows on 64-byte boundaries (aligned_alloc needs a multiple of the alignment: both
+     * records are multiples of 64 bytes) */
+    v->tfix = aligned_alloc(64, nt * sizeof *v->tfix);
+    if (v->tfix) memset(v->tfix, 0, nt * sizeof *v->tfix);
+    v->tafix = calloc(nt, sizeof *v->tafix);
+    v->vfix = aligned_alloc(64, n * sizeof *v->vfix);
+    if (v->vfix) memset(v->vfix, 0, n * sizeof *v->vfix);
     v->estretch = calloc(nt, sizeof(double));
     v->tedge = calloc(nt, sizeof *v->tedge);
     v->ebind = calloc(nb, sizeof(double));
@@ -52,7 +56,7 @@ int ts_vesicle_alloc(ts_vesicle *v, const ts_params *p, int32_t nv)
     v->fws = ts_force_ws_create(nv);
     if (!v->species || !v->type || !v->c0 || !v->w || !v->f || !v->kappa || !v->kappa2 || !v->adw ||
         !v->area || !v->curv || !v->gauss || !v->normal || !v->ebend || !v->fdir || !v->eadh || !v->scorner ||
-        !v->tnormal || !v->tarea || !v->tvol || !v->tcot || !v->tangle || !v->tcorner || !v->estretch || !v->tedge || !v->ebind || !v->bquad || !v->bflip || !v->tbond ||
+        !v->tnormal || !v->tarea || !v->tvol || !v->tcot || !v->tangle || !v->tfix || !v->tafix || !v->vfix || !v->estretch || !v->tedge || !v->ebind || !v->bquad || !v->bflip || !v->tbond ||
         !v->fws) {
         ts_vesicle_free(v);
         return -1;
@@ -87,7 +91,9 @@ void ts_vesicle_free(ts_vesicle *v)
     free(v->tvol);
     free(v->tcot);
     free(v->tangle);
-    free(v->tcorner);
+    free(v->tfix);
+    free(v->tafix);
+    free(v->vfix);
     free(v->estretch);
     free(v->tedge);
     free(v->ebind);
@@ -168,12 +174,13 @@ int ts_vesicle_check_caches(const ts_vesicle *v, const char **why)
         if (v->bflip[b] != ts_vesicle_bond_flip_status(v, b)) return *why = "bflip is stale", 7;
     }
     /* corner rows and star corners: a copy recomputed from the positions must have the same bits */
-    double rows[3][4];
+    ts_tri_fix f;
+    int64_t afix[3];
     ts_tri_geom g;
     for (int32_t t = 0; t < m->nt; t++) {
         const int32_t *T = m->tri[t];
-        ts_geom_tri_compute(m->x[T[0]], m->x[T[1]], m->x[T[2]], false, &g, rows);
-        if (memcmp(rows, v->tcorner[t], sizeof rows) != 0) return *why = "tcorner differs from a recomputation", 3;
+        ts_geom_tri_compute(m->x[T[0]], m->x[T[1]], m->x[T[2]], false, &g, &f, afix);
+        if (memcmp(&f, &v->tfix[t], sizeof f) != 0) return *why = "tfix differs from a recomputation", 3;
         if (memcmp(g.normal, v->tnormal[t], sizeof g.normal) != 0 || memcmp(g.cot, v->tcot[t], sizeof g.cot) != 0 ||
             g.area != v->tarea[t] || g.vol != v->tvol[t])
             return *why = "triangle cache differs from a recomputation", 4;
@@ -181,6 +188,22 @@ int ts_vesicle_check_caches(const ts_vesicle *v, const char **why)
     for (int32_t i = 0; i < m->nv; i++)
         for (int j = 0; j < m->nn[i]; j++)
             if (v->scorner[i][j] != ts_geom_corner_of(m->tri[m->star[i][j]], i)) return *why = "scorner is stale", 5;
+    if (v->p.scheme == TS_SCHEME_COTAN) {
+        const bool angles_on = ts_geom_needs_angles(v);
+        for (int32_t i = 0; i < m->nv; i++) {
+            ts_star_fix S = {{0}};
+            for (int j = 0; j < m->nn[i]; j++) {
+                const int32_t t = m->star[i][j];
+                const int c = ts_geom_corner_of(m->tri[t], i);
+                for (int l = 0; l < 4; l++) {
+                    S.s[l] += v->tfix[t].rows[c][l];
+                    S.s[4 + l] += v->tfix[t].rows[3][l];
+                }
+                if (angles_on) S.s[7] += v->tafix[t][c];
+            }
+            if (memcmp(&S, &v->vfix[i], sizeof S) != 0) return *why = "vfix is not the sum of its star", 9;
+        }
+    }
     if (ts_scheme_has_edges(v) && ts_scheme_check_edges(v) != 0) return *why = "tedge differs from a recomputation", 8;
     return 0;
 }

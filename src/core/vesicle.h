@@ -60,14 +60,18 @@ typedef struct ts_vesicle {
     double *eadh;          /* adhesion energy */
     uint8_t (*scorner)[TS_MAX_VALENCE]; /* corner (0-2) of vertex i in triangle star[i][j]; with the
                                          * triangles, written by ts_geom_vertex */
+    struct ts_star_fix *vfix; /* star sums of vertex i in fixed point (cotangent scheme; geometry.h): the
+                               * exact sum of its star's tfix contributions */
     /* per-triangle caches */
     double (*tnormal)[3];  /* inward unit normal */
     double *tarea;
     double *tvol;          /* signed volume of the tetrahedron with the origin */
     double (*tcot)[3];     /* cotangent of the angle at corner k */
     double (*tangle)[3];   /* corner angles (only with curvature_model 1/2) */
-    double (*tcorner)[3][4]; /* corner k's contribution to the star sums of vertex tri[t][k]: curvature
-                              * vector (0..2) and circumcentric dual area (3) (cotangent scheme) */
+    struct ts_tri_fix *tfix; /* fixed-point contributions of triangle t to the star sums of its corners:
+                              * curvature vector and circumcentric dual area per corner, normal
+                              * (cotangent scheme; geometry.h) */
+    int64_t (*tafix)[3];   /* fixed-point corner angles (only with curvature_model 1/2) */
     double *estretch;      /* stretching energy */
     double (*tedge)[3];    /* Juelicher scheme only: l theta of the edge of triangle t opposite its corner k
                             * (both triangles of an edge hold the same bits; src/core/schemes.c) */
@@ -136,7 +140,8 @@ static inline uint8_t ts_vesicle_bond_flip_status(const ts_vesicle *v, int32_t b
 
 /* Check the derived caches that the moves keep incrementally, bit for bit: triangle caches and corner
  * rows against a recomputation from the positions, star corners, triangle edge bonds and bond quads
- * against the topology, flip tests against ts_vesicle_bond_flip_status. Returns 0 if they agree, else
+ * against the topology, flip tests against ts_vesicle_bond_flip_status, and the fixed-point star sums
+ * against a sum of the star's contributions. Returns 0 if they agree, else
  * a positive code and a static description in *why (tests). */
 int ts_vesicle_check_caches(const ts_vesicle *v, const char **why);
 

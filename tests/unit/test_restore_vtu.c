@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "energy.h"
+#include "geometry.h"
 #include "harness.h"
 #include "restore_vtu.h"
 #include "rng.h"
@@ -152,7 +153,8 @@ static void compare_vesicles(const ts_vesicle *a, const ts_vesicle *b)
     CHECK(rings);
     CHECK(stars);
     CHECK(cstar);
-    CHECK(SAME(a->tcorner, b->tcorner, nt));
+    CHECK(memcmp(a->tfix, b->tfix, (size_t)nt * sizeof *a->tfix) == 0);
+    CHECK(memcmp(a->vfix, b->vfix, (size_t)nv * sizeof *a->vfix) == 0);
     CHECK(SAME(ma->bond, mb->bond, nb));
     CHECK(SAME(ma->tri, mb->tri, nt));
     CHECK(SAME(a->species, b->species, nv));

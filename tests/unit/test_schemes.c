@@ -344,7 +344,9 @@ static void mixed_is_circumcentric_where_acute(void)
             double dc = ac[0] * bc[0] + ac[1] * bc[1] + ac[2] * bc[2];
             obtuse |= da < 0 || db < 0 || dc < 0;
         }
-        bool eq = fabs(v.area[i] - area[i]) <= 1e-12 * area[i] && fabs(v.curv[i] - curv[i]) <= 1e-12 * fabs(curv[i]);
+        /* the cotangent scheme's star sums are rounded to 2^-40 (geometry.h), the mixed one's are not:
+         * equal means equal to 1e-11 relative (a few units of that rounding) */
+        bool eq = fabs(v.area[i] - area[i]) <= 1e-11 * area[i] && fabs(v.curv[i] - curv[i]) <= 1e-11 * fabs(curv[i]);
         if (obtuse) differ += !eq, obtuse_same += eq;
         else same++, bad += !eq;
     }
