@@ -14,7 +14,7 @@
 
 #include "schemes.h"
 
-void ts_geom_fix_saturate(double r[4][4])
+void ts_geom_fix_saturate(ts_v4d r[4])
 {
     for (int k = 0; k < 4; k++)
         for (int l = 0; l < 4; l++) {

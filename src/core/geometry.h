@@ -43,28 +43,6 @@ static inline bool ts_geom_needs_angles(const ts_vesicle *v)
     return v->p.curvature_model == 1 || v->p.curvature_model == 2;
 }
 
-/* Contribution of the star triangle (i, a, b) to vertex i (cotangent scheme, REF §3.1), from the edge
- * vectors ea = x_a - x_i, eb = x_b - x_i, their squared lengths la = |ea|^2, lb = |eb|^2 and the
- * cotangents at a and b:
- * out[0..2] = cot(b)/2 ea + cot(a)/2 eb (curvature vector),
- * out[3] = (cot(b) |ea|^2 + cot(a) |eb|^2) / 8 (circumcentric dual area). */
-static inline void ts_geom_corner_row(const double ea[3], const double eb[3], double la, double lb, double cot_a,
-                                      double cot_b, double out[4])
-{
-    out[0] = 0.5 * (cot_b * ea[0] + cot_a * eb[0]);
-    out[1] = 0.5 * (cot_b * ea[1] + cot_a * eb[1]);
-    out[2] = 0.5 * (cot_b * ea[2] + cot_a * eb[2]);
-    out[3] = 0.125 * (cot_b * la + cot_a * lb);
-}
-
-/* Signed volume of the tetrahedron (origin, a, b, c): -(1/6) a . (b x c), positive for the inward
- * orientation. */
-static inline double ts_geom_tri_vol(const double *a, const double *b, const double *c)
-{
-    double bxc[3] = {b[1] * c[2] - b[2] * c[1], b[2] * c[0] - b[0] * c[2], b[0] * c[1] - b[1] * c[0]};
-    return -ts_geom_dot3(a, bxc) / 6.0;
-}
-
 /* Star sums in fixed point. A vertex's curvature vector, dual area, normal sum and angle sum are sums
  * over its star of per-triangle contributions. They are stored and added as integers in units of
  * 2^-TS_FIX_BITS, so a sum is exact: it does not depend on the order of its terms, and a vertex move
@@ -76,56 +54,58 @@ static inline double ts_geom_tri_vol(const double *a, const double *b, const dou
 #define TS_FIX_BITS 40
 #define TS_FIX_SCALE ((double)(INT64_C(1) << TS_FIX_BITS))
 #define TS_FIX_LIMIT 0x1p7
-#define TS_FIX_MAGIC 0x1.8p52                     /* 1.5 * 2^52 */
+#define TS_FIX_MAGIC 0x1.8p52                         /* 1.5 * 2^52 */
 #define TS_FIX_MAGIC_BITS INT64_C(0x4338000000000000) /* its IEEE bits */
 
-/* Four lanes at a time: x * 2^40 rounded to the nearest integer (|x| < 2^11), and back (|q| < 2^51).
- * Adding 1.5 * 2^52 to a double below 2^51 in magnitude leaves the integer in the low mantissa bits
- * (the addition rounds to nearest even), so the conversion is an addition and an integer subtraction
- * of the bits, and the way back the reverse; both are exact on integers. With GCC's vector types they
- * compile to AVX2 or SSE2 instructions; the scalar fallback computes the same values. */
-#if defined(__GNUC__) || defined(__clang__)
-#define TS_FIX_VECTOR 1
+/* Four-lane vectors (GCC and Clang vector extensions): the compiler emits AVX2 or SSE2 instructions,
+ * or scalar code elsewhere; each lane is the IEEE operation the scalar code would perform. */
+#if !(defined(__GNUC__) || defined(__clang__))
+#error "trisurf's geometry kernels need the GCC/Clang vector extensions"
+#endif
+/* The vector helpers are always inlined, so passing vectors by value never crosses a call: GCC's
+ * note that this would change the ABI without AVX does not apply. */
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wpsabi"
+#endif
 typedef double ts_v4d __attribute__((vector_size(32)));
 typedef int64_t ts_v4i __attribute__((vector_size(32)));
-#endif
 
-TS_INLINE void ts_fix4(const double x[4], int64_t q[4])
+/* (p[0], p[1], p[2], 0) */
+TS_INLINE ts_v4d ts_v4d_load3(const double *p)
 {
-#ifdef TS_FIX_VECTOR
-    ts_v4d a;
-    memcpy(&a, x, sizeof a);
-    a = a * TS_FIX_SCALE + TS_FIX_MAGIC;
-    ts_v4i b = (ts_v4i)a - TS_FIX_MAGIC_BITS;
-    memcpy(q, &b, sizeof b);
-#else
-    for (int l = 0; l < 4; l++) {
-        double y = x[l] * TS_FIX_SCALE + TS_FIX_MAGIC;
-        int64_t b;
-        memcpy(&b, &y, sizeof b);
-        q[l] = b - TS_FIX_MAGIC_BITS;
-    }
-#endif
+    return (ts_v4d){p[0], p[1], p[2], 0.0};
 }
 
-TS_INLINE void ts_unfix4(const int64_t q[4], double x[4])
+/* Lane sums of four products whose last lane is 0: (sum p, sum q, sum r, sum s), each as
+ * (x0 + x1) + (x2 + 0) = (x0 + x1) + x2, the order of the scalar dot product. */
+TS_INLINE ts_v4d ts_v4d_dot4(ts_v4d p, ts_v4d q, ts_v4d r, ts_v4d s)
 {
-#ifdef TS_FIX_VECTOR
+    const ts_v4i lo = {0, 4, 2, 6}, hi = {1, 5, 3, 7}, first = {0, 1, 4, 5}, second = {2, 3, 6, 7};
+    const ts_v4d pq = __builtin_shuffle(p, q, lo) + __builtin_shuffle(p, q, hi); /* p0+p1, q0+q1, p2+0, q2+0 */
+    const ts_v4d rs = __builtin_shuffle(r, s, lo) + __builtin_shuffle(r, s, hi);
+    return __builtin_shuffle(pq, rs, first) + __builtin_shuffle(pq, rs, second);
+}
+
+/* x * 2^40 rounded to the nearest integer, per lane (|x| < 2^11), and back (|q| < 2^51). Adding 1.5 *
+ * 2^52 to a double below 2^51 in magnitude leaves the integer in the low mantissa bits (the addition
+ * rounds to nearest even), so the conversion is an addition and an integer subtraction of the bits,
+ * and the way back the reverse; both are exact on integers. */
+TS_INLINE ts_v4i ts_fix4(ts_v4d x)
+{
+    return (ts_v4i)(x * TS_FIX_SCALE + TS_FIX_MAGIC) - TS_FIX_MAGIC_BITS;
+}
+
+TS_INLINE ts_v4d ts_unfix4(const int64_t q[4])
+{
     ts_v4i b;
     memcpy(&b, q, sizeof b);
-    b = b + TS_FIX_MAGIC_BITS;
-    ts_v4d a = ((ts_v4d)b - TS_FIX_MAGIC) * (1.0 / TS_FIX_SCALE);
-    memcpy(x, &a, sizeof a);
-#else
-    for (int l = 0; l < 4; l++) x[l] = (double)q[l] * (1.0 / TS_FIX_SCALE);
-#endif
+    return ((ts_v4d)(b + TS_FIX_MAGIC_BITS) - TS_FIX_MAGIC) * (1.0 / TS_FIX_SCALE);
 }
 
 /* s = a + (b - c) + (d - e), four int64 lanes (the order of integer additions does not matter) */
 TS_INLINE void ts_fix4_update(int64_t s[4], const int64_t a[4], const int64_t b[4], const int64_t c[4],
                               const int64_t d[4], const int64_t e[4])
 {
-#ifdef TS_FIX_VECTOR
     ts_v4i va, vb, vc, vd, ve;
     memcpy(&va, a, sizeof va);
     memcpy(&vb, b, sizeof vb);
@@ -134,28 +114,21 @@ TS_INLINE void ts_fix4_update(int64_t s[4], const int64_t a[4], const int64_t b[
     memcpy(&ve, e, sizeof ve);
     va = va + (vb - vc) + (vd - ve);
     memcpy(s, &va, sizeof va);
-#else
-    for (int l = 0; l < 4; l++) s[l] = a[l] + (b[l] - c[l]) + (d[l] - e[l]);
-#endif
 }
 
 /* s += a, four int64 lanes */
 TS_INLINE void ts_fix4_add(int64_t s[4], const int64_t a[4])
 {
-#ifdef TS_FIX_VECTOR
     ts_v4i vs, va;
     memcpy(&vs, s, sizeof vs);
     memcpy(&va, a, sizeof va);
     vs = vs + va;
     memcpy(s, &vs, sizeof vs);
-#else
-    for (int l = 0; l < 4; l++) s[l] += a[l];
-#endif
 }
 
-/* Clamp the entries of a degenerate triangle to [-TS_FIX_LIMIT, TS_FIX_LIMIT] (NaN to 0), so that its
- * fixed-point values are defined. */
-void ts_geom_fix_saturate(double r[4][4]);
+/* Clamp the entries of a degenerate triangle's rows to [-TS_FIX_LIMIT, TS_FIX_LIMIT] (NaN to 0), so
+ * that their fixed-point values are defined. */
+void ts_geom_fix_saturate(ts_v4d r[4]);
 
 /* Per triangle: rows[k] = corner k's curvature vector (0..2) and dual area (3); rows[3] = the inward
  * unit normal (0..2) and 0. */
@@ -168,52 +141,62 @@ typedef struct ts_tri_fix {
  * (T[k], T[k+1], T[k+2]), of its normal, and (with angles) of its corner angles, afix[k]. Returns false
  * if the triangle is too close to degenerate for the contributions to be bounded by TS_FIX_LIMIT (or
  * is NaN): then f holds saturated values, and a move that would create the triangle is rejected as
- * non-finite. */
+ * non-finite.
+ *
+ * Corner k = i with the other corners a, b in order contributes cot(b)/2 (x_a - x_i) + cot(a)/2 (x_b -
+ * x_i) to the curvature vector and (cot(b) |x_a - x_i|^2 + cot(a) |x_b - x_i|^2)/8 to the dual area;
+ * the three corners share the edge vectors. Four-lane vectors hold (x, y, z, 0) or, for a corner row,
+ * (curvature vector, area); every dot product is ((x0 y0 + x1 y1) + x2 y2) + 0, the scalar order. */
 TS_INLINE bool ts_geom_tri_compute(const double *a, const double *b, const double *c, bool angles,
-                                       ts_tri_geom *g, ts_tri_fix *f, int64_t afix[3])
+                                   ts_tri_geom *g, ts_tri_fix *f, int64_t afix[3])
 {
-    double ab[3], ac[3], bc[3];
-    ts_geom_sub3(b, a, ab);
-    ts_geom_sub3(c, a, ac);
-    ts_geom_sub3(c, b, bc);
-    double cr[3] = {ab[1] * ac[2] - ab[2] * ac[1], ab[2] * ac[0] - ab[0] * ac[2], ab[0] * ac[1] - ab[1] * ac[0]};
-    double len = sqrt(ts_geom_dot3(cr, cr));
-    double inv = 1.0 / len;
-    g->normal[0] = cr[0] * inv;
-    g->normal[1] = cr[1] * inv;
-    g->normal[2] = cr[2] * inv;
+    const ts_v4d A = ts_v4d_load3(a), B = ts_v4d_load3(b), C = ts_v4d_load3(c);
+    const ts_v4d ab = B - A, ac = C - A, bc = C - B;
+    const ts_v4i yzx = {1, 2, 0, 3}, zxy = {2, 0, 1, 3};
+    const ts_v4d cr = __builtin_shuffle(ab, yzx) * __builtin_shuffle(ac, zxy) -
+                      __builtin_shuffle(ab, zxy) * __builtin_shuffle(ac, yzx); /* (b - a) x (c - a) */
+    /* (b - a) x (c - a) = a x b + b x c + c x a, so a . cr = a . (b x c), six times the volume */
+    const ts_v4d d0 = ts_v4d_dot4(cr * cr, A * cr, ab * ac, ab * bc);
+    const ts_v4d d1 = ts_v4d_dot4(ac * bc, ab * ab, ac * ac, bc * bc);
+    const double len = sqrt(d0[0]), inv = 1.0 / len;
+    const double lab = d1[1], lac = d1[2], lbc = d1[3];
+    const ts_v4d n = cr * inv;
+    g->normal[0] = n[0];
+    g->normal[1] = n[1];
+    g->normal[2] = n[2];
     g->area = 0.5 * len;
-    g->vol = ts_geom_tri_vol(a, b, c);
+    g->vol = -d0[1] * (1.0 / 6.0);
     /* cot of the corner angle = (u . w) / |u x w|, and |u x w| = 2 area for every corner */
-    double dab = ts_geom_dot3(ab, ac);  /* at a: (b-a).(c-a) */
-    double dbb = -ts_geom_dot3(ab, bc); /* at b: (a-b).(c-b) */
-    double dcc = ts_geom_dot3(ac, bc);  /* at c: (a-c).(b-c) = (c-a).(c-b) */
-    g->cot[0] = dab * inv;
-    g->cot[1] = dbb * inv;
-    g->cot[2] = dcc * inv;
-    double nab[3] = {-ab[0], -ab[1], -ab[2]}, nac[3] = {-ac[0], -ac[1], -ac[2]}, nbc[3] = {-bc[0], -bc[1], -bc[2]};
-    const double lab = ts_geom_dot3(ab, ab), lac = ts_geom_dot3(ac, ac), lbc = ts_geom_dot3(bc, bc);
-    double r[4][4];
-    ts_geom_corner_row(ab, ac, lab, lac, g->cot[1], g->cot[2], r[0]);   /* i = a: b - a, c - a */
-    ts_geom_corner_row(bc, nab, lbc, lab, g->cot[2], g->cot[0], r[1]);  /* i = b: c - b, a - b */
-    ts_geom_corner_row(nac, nbc, lac, lbc, g->cot[0], g->cot[1], r[2]); /* i = c: a - c, b - c */
-    r[3][0] = g->normal[0];
-    r[3][1] = g->normal[1];
-    r[3][2] = g->normal[2];
-    r[3][3] = 0.0;
+    const double dab = d0[2], dbb = -d0[3], dcc = d1[0];
+    const double ca = dab * inv, cb = dbb * inv, cc = dcc * inv;
+    g->cot[0] = ca;
+    g->cot[1] = cb;
+    g->cot[2] = cc;
+    const ts_v4d w = {0.5, 0.5, 0.5, 0.125}, flip = {-1.0, -1.0, -1.0, 1.0};
+    const ts_v4d ab4 = ab + (ts_v4d){0, 0, 0, lab}, ac4 = ac + (ts_v4d){0, 0, 0, lac}, bc4 = bc + (ts_v4d){0, 0, 0, lbc};
+    ts_v4d r[4] = {
+        (ab4 * cc + ac4 * cb) * w,               /* i = a: b - a, c - a */
+        (bc4 * ca + (ab4 * flip) * cc) * w,      /* i = b: c - b, a - b */
+        ((ac4 * flip) * cb + (bc4 * flip) * ca) * w, /* i = c: a - c, b - c */
+        n,
+    };
     /* |cot| <= lmax / len with lmax the largest squared edge, and |edge| <= sqrt(lmax), so every row
      * entry is at most (lmax^2 + 1) / len; normals are at most 1 */
     double lmax = lab > lac ? lab : lac;
     lmax = lmax > lbc ? lmax : lbc;
     const bool ok = lmax * lmax + 1.0 < len * TS_FIX_LIMIT;
     if (!ok) ts_geom_fix_saturate(r);
-    for (int k = 0; k < 4; k++) ts_fix4(r[k], f->rows[k]);
+    for (int k = 0; k < 4; k++) {
+        const ts_v4i q = ts_fix4(r[k]);
+        memcpy(f->rows[k], &q, sizeof q);
+    }
     if (angles) {
-        double an[4] = {atan2(len, dab), atan2(len, dbb), atan2(len, dcc), 0.0};
-        int64_t aq[4];
-        ts_fix4(an, aq);
-        memcpy(g->angle, an, sizeof g->angle);
-        memcpy(afix, aq, sizeof(int64_t) * 3);
+        const ts_v4d an = {atan2(len, dab), atan2(len, dbb), atan2(len, dcc), 0.0};
+        const ts_v4i aq = ts_fix4(an);
+        for (int k = 0; k < 3; k++) {
+            g->angle[k] = an[k];
+            afix[k] = aq[k];
+        }
     }
     return ok;
 }
@@ -239,17 +222,16 @@ static inline int ts_geom_corner_of(const int32_t *T, int32_t i)
  * >= 0, else -|h|), Gaussian curvature (only with angles) and the outward unit normal. */
 TS_INLINE void ts_geom_vertex_eval(const ts_star_fix *S, bool angles_on, ts_vtx_geom *g)
 {
-    double h[4], ns[4];
-    ts_unfix4(S->s, h);
-    ts_unfix4(S->s + 4, ns);
-    const double area = h[3];
+    const ts_v4d hv = ts_unfix4(S->s), nv = ts_unfix4(S->s + 4);
+    const double h[3] = {hv[0], hv[1], hv[2]}, ns[3] = {nv[0], nv[1], nv[2]};
+    const double area = hv[3];
     double hl = sqrt(ts_geom_dot3(h, h));
     /* s = +1 if ns . h >= 0, else -1 (also for NaN), without a branch */
     double s = 1.0 - 2.0 * (double)!(ts_geom_dot3(ns, h) >= 0);
     g->area = area;
     g->curv = s * hl;
     g->gauss = 0.0;
-    if (angles_on) g->gauss = (2.0 * 3.14159265358979323846 - ns[3]) / area;
+    if (angles_on) g->gauss = (2.0 * 3.14159265358979323846 - nv[3]) / area;
     double ninv = -1.0 / sqrt(ts_geom_dot3(ns, ns));
     g->normal[0] = ns[0] * ninv;
     g->normal[1] = ns[1] * ninv;

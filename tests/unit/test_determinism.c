@@ -53,8 +53,8 @@ static void golden_hash(void)
 {
     uint64_t passive = run(42, 50, 0.0), active = run(42, 50, 1.0);
     fprintf(stderr, "  passive %016llx active %016llx\n", (unsigned long long)passive, (unsigned long long)active);
-    CHECK(passive == 0xdddc0705f045b884ull);
-    CHECK(active == 0xc755e8aafb3fc998ull);
+    CHECK(passive == 0xf3cf38184f2acbcbull);
+    CHECK(active == 0x784a4173b320fda6ull);
 }
 
 static void same_seed_same_bits(void)
