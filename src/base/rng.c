@@ -1,5 +1,6 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
 #include "rng.h"
+#include "target.h"
 
 #include <gsl/gsl_rng.h>
 #include <stdlib.h>
@@ -35,10 +36,12 @@ void ts_rng_destroy(ts_rng *r)
 static inline unsigned long twist(unsigned long a, unsigned long b, unsigned long m)
 {
     unsigned long y = (a & 0x80000000ul) | (b & 0x7ffffffful);
-    return m ^ (y >> 1) ^ ((y & 1ul) ? 0x9908b0dful : 0ul);
+    return m ^ (y >> 1) ^ (-(y & 1ul) & 0x9908b0dful); /* branch-free, so the loops vectorise */
 }
 
-void ts_rng_refill(ts_mt_state *s)
+/* The loops read words at fixed distances ahead (and, in the second, 227 words behind), so GCC
+ * vectorises them; the AVX2 clone does four words at a time. */
+TS_HOT void ts_rng_refill(ts_mt_state *s)
 {
     unsigned long *mt = s->mt;
     int k = 0;

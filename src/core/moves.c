@@ -102,7 +102,7 @@ static inline void vertex_accept(ts_vesicle *v, int32_t i, double dV, double dA,
     const uint8_t *sc = v->scorner[i];
     for (int j = 0; j < nn; j++) {
         const int32_t e = v->tbond[star[j]][sc[j]];
-        if (e >= 0) v->bflip[e] = ts_vesicle_bond_flip_status(v, e);
+        if (e >= 0) ts_vesicle_bond_flip_moved(v, e);
     }
     ts_spatial_update(&v->grid, (const double (*)[3])v->m.x, i);
     v->volume += dV;

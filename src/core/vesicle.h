@@ -138,6 +138,19 @@ static inline uint8_t ts_vesicle_bond_flip_status(const ts_vesicle *v, int32_t b
     return st;
 }
 
+/* ts_vesicle_bond_flip_status after a vertex move, which changes positions but not valences: only the
+ * length bit of b's cached status can change. */
+static inline void ts_vesicle_bond_flip_moved(ts_vesicle *v, int32_t b)
+{
+    const uint8_t st = v->bflip[b];
+    if (st & TS_FLIP_UNDEFINED) return;
+    const int32_t *q = v->bquad[b];
+    const double *a = v->m.x[q[2]], *c = v->m.x[q[3]];
+    double d0 = a[0] - c[0], d1 = a[1] - c[1], d2 = a[2] - c[2];
+    const uint8_t far = d0 * d0 + d1 * d1 + d2 * d2 > v->p.dmax * v->p.dmax ? TS_FLIP_FAR : 0;
+    v->bflip[b] = (uint8_t)((st & ~TS_FLIP_FAR) | far);
+}
+
 /* Check the derived caches that the moves keep incrementally, bit for bit: triangle caches and corner
  * rows against a recomputation from the positions, star corners, triangle edge bonds and bond quads
  * against the topology, flip tests against ts_vesicle_bond_flip_status, and the fixed-point star sums
