@@ -25,16 +25,7 @@ void ts_geom_fix_saturate(ts_v4d r[4])
 
 bool ts_geom_triangle(ts_vesicle *v, int32_t t)
 {
-    const int32_t *T = v->m.tri[t];
-    ts_tri_geom g;
-    const bool angles = ts_geom_needs_angles(v);
-    const bool ok = ts_geom_tri_compute(v->m.x[T[0]], v->m.x[T[1]], v->m.x[T[2]], angles, &g, &v->tfix[t], v->tafix[t]);
-    memcpy(v->tnormal[t], g.normal, sizeof g.normal);
-    v->tarea[t] = g.area;
-    v->tvol[t] = g.vol;
-    memcpy(v->tcot[t], g.cot, sizeof g.cot);
-    if (angles) memcpy(v->tangle[t], g.angle, sizeof g.angle);
-    return ok;
+    return ts_geom_triangle_inline(v, t);
 }
 
 /* Cotangent scheme with the circumcentric dual area (REF §3.1): the star sums, exact in fixed point. */

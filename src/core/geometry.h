@@ -249,6 +249,21 @@ static inline void ts_geom_vertex_store(ts_vesicle *v, int32_t i, const ts_vtx_g
     v->normal[i][2] = g->normal[2];
 }
 
+/* ts_geom_triangle, inline for hot callers. */
+TS_INLINE bool ts_geom_triangle_inline(ts_vesicle *v, int32_t t)
+{
+    const int32_t *T = v->m.tri[t];
+    ts_tri_geom g;
+    const bool angles = ts_geom_needs_angles(v);
+    const bool ok = ts_geom_tri_compute(v->m.x[T[0]], v->m.x[T[1]], v->m.x[T[2]], angles, &g, &v->tfix[t], v->tafix[t]);
+    memcpy(v->tnormal[t], g.normal, sizeof g.normal);
+    v->tarea[t] = g.area;
+    v->tvol[t] = g.vol;
+    memcpy(v->tcot[t], g.cot, sizeof g.cot);
+    if (angles) memcpy(v->tangle[t], g.angle, sizeof g.angle);
+    return ok;
+}
+
 /* Recompute normal, area, volume, cotangents, fixed-point contributions (and angles if needed) of
  * triangle t. Returns false if the triangle is degenerate (ts_geom_tri_compute). */
 bool ts_geom_triangle(ts_vesicle *v, int32_t t);

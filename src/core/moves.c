@@ -529,6 +529,109 @@ static void flip_edges(ts_vesicle *v, int32_t a, int32_t c, const int32_t quad[4
     ts_scheme_edge(v, kp, it);
 }
 
+/* The caches of a flip's two triangles and four vertices, backed up so that a rejected flip puts
+ * back the same bits. */
+typedef struct flip_backup {
+    ts_tri_fix tfix[2];
+    int64_t tafix[2][3];
+    double tnormal[2][3], tarea[2], tvol[2], tcot[2][3], tangle[2][3];
+    ts_star_fix vfix[4];
+    double area[4], curv[4], gauss[4], normal[4][3], ebend[4];
+    uint8_t scorner[4][TS_MAX_VALENCE];
+} flip_backup;
+
+static void flip_save(const ts_vesicle *v, const int32_t tri[2], const int32_t quad[4], bool angles_on,
+                      flip_backup *b)
+{
+    for (int q = 0; q < 2; q++) {
+        const int32_t t = tri[q];
+        b->tfix[q] = v->tfix[t];
+        memcpy(b->tnormal[q], v->tnormal[t], sizeof b->tnormal[q]);
+        b->tarea[q] = v->tarea[t];
+        b->tvol[q] = v->tvol[t];
+        memcpy(b->tcot[q], v->tcot[t], sizeof b->tcot[q]);
+        if (angles_on) {
+            memcpy(b->tafix[q], v->tafix[t], sizeof b->tafix[q]);
+            memcpy(b->tangle[q], v->tangle[t], sizeof b->tangle[q]);
+        }
+    }
+    for (int q = 0; q < 4; q++) {
+        const int32_t u = quad[q];
+        b->vfix[q] = v->vfix[u];
+        b->area[q] = v->area[u];
+        b->curv[q] = v->curv[u];
+        b->gauss[q] = v->gauss[u];
+        memcpy(b->normal[q], v->normal[u], sizeof b->normal[q]);
+        b->ebend[q] = v->ebend[u];
+        memcpy(b->scorner[q], v->scorner[u], sizeof b->scorner[q]);
+    }
+}
+
+static void flip_load(ts_vesicle *v, const int32_t tri[2], const int32_t quad[4], bool angles_on,
+                      const flip_backup *b)
+{
+    for (int q = 0; q < 2; q++) {
+        const int32_t t = tri[q];
+        v->tfix[t] = b->tfix[q];
+        memcpy(v->tnormal[t], b->tnormal[q], sizeof b->tnormal[q]);
+        v->tarea[t] = b->tarea[q];
+        v->tvol[t] = b->tvol[q];
+        memcpy(v->tcot[t], b->tcot[q], sizeof b->tcot[q]);
+        if (angles_on) {
+            memcpy(v->tafix[t], b->tafix[q], sizeof b->tafix[q]);
+            memcpy(v->tangle[t], b->tangle[q], sizeof b->tangle[q]);
+        }
+    }
+    for (int q = 0; q < 4; q++) {
+        const int32_t u = quad[q];
+        v->vfix[u] = b->vfix[q];
+        v->area[u] = b->area[q];
+        v->curv[u] = b->curv[q];
+        v->gauss[u] = b->gauss[q];
+        memcpy(v->normal[u], b->normal[q], sizeof b->normal[q]);
+        v->ebend[u] = b->ebend[q];
+        memcpy(v->scorner[u], b->scorner[q], sizeof b->scorner[q]);
+    }
+}
+
+/* Corner of vertex u in triangle T, or -1. */
+static inline int corner_or_none(const int32_t *T, int32_t u)
+{
+    return T[0] == u ? 0 : T[1] == u ? 1 : T[2] == u ? 2 : -1;
+}
+
+/* Subtract a triangle's old contribution (corner co, or none if -1) from the star sum S and add its
+ * new one (corner cn, or none). */
+TS_INLINE void star_fix_replace(ts_star_fix *S, const ts_tri_fix *fo, const int64_t *afo, int co, const ts_tri_fix *fn,
+                                const int64_t *afn, int cn, bool angles_on)
+{
+    static const int64_t zero[4] = {0, 0, 0, 0};
+    ts_fix4_update(S->s, S->s, cn >= 0 ? fn->rows[cn] : zero, co >= 0 ? fo->rows[co] : zero, zero, zero);
+    ts_fix4_update(S->s + 4, S->s + 4, cn >= 0 ? fn->rows[3] : zero, co >= 0 ? fo->rows[3] : zero, zero, zero);
+    if (angles_on) S->s[7] += (cn >= 0 ? afn[cn] : 0) - (co >= 0 ? afo[co] : 0);
+}
+
+/* Cotangent scheme after a flip: each quad vertex's star sum loses the old triangles' contributions
+ * it had and gains the new ones' (exact integer sums, so the bits of a recomputation), its star
+ * corners follow the new stars, and its geometry is evaluated from the sum. */
+TS_INLINE void flip_star_sums(ts_vesicle *v, const int32_t tri[2], int32_t old_tri[2][3], const flip_backup *b,
+                           const int32_t quad[4], bool angles_on)
+{
+    const ts_mesh *m = &v->m;
+    for (int q = 0; q < 4; q++) {
+        const int32_t u = quad[q];
+        ts_star_fix S = v->vfix[u];
+        for (int e = 0; e < 2; e++)
+            star_fix_replace(&S, &b->tfix[e], b->tafix[e], corner_or_none(old_tri[e], u), &v->tfix[tri[e]],
+                             v->tafix[tri[e]], corner_or_none(m->tri[tri[e]], u), angles_on);
+        v->vfix[u] = S;
+        for (int j = 0; j < m->nn[u]; j++) v->scorner[u][j] = (uint8_t)ts_geom_corner_of(m->tri[m->star[u][j]], u);
+        ts_vtx_geom g;
+        ts_geom_vertex_eval(&S, angles_on, &g);
+        ts_geom_vertex_store(v, u, &g, angles_on);
+    }
+}
+
 TS_HOT static ts_move_result flip(ts_vesicle *v, int32_t b, ts_rng *rng, double u_fixed, ts_move_info *info)
 {
     ts_mesh *m = &v->m;
@@ -583,17 +686,18 @@ TS_HOT static ts_move_result flip(ts_vesicle *v, int32_t b, ts_rng *rng, double 
     const int32_t lm = m->star[it][jm]; /* (it, km, k) */
     const int32_t lp = m->star[it][j];  /* (it, k, kp) */
     const int32_t quad[4] = {it, k, km, kp};
+    const int32_t tl[2] = {lm, lp};
+    const bool angles_on = ts_geom_needs_angles(v);
     row_backup rb[4];
-    double ebend_old[4];
+    flip_backup fb;
     const double vol_m = v->tvol[lm], vol_p = v->tvol[lp], area_m = v->tarea[lm], area_p = v->tarea[lp];
     const double stretch_m = v->estretch[lm], stretch_p = v->estretch[lp];
-    int32_t trm[3], trp[3];
-    for (int q = 0; q < 4; q++) {
-        save_row(m, quad[q], &rb[q]);
-        ebend_old[q] = v->ebend[quad[q]];
-    }
-    memcpy(trm, m->tri[lm], sizeof trm);
-    memcpy(trp, m->tri[lp], sizeof trp);
+    int32_t told[2][3];
+    for (int q = 0; q < 4; q++) save_row(m, quad[q], &rb[q]);
+    flip_save(v, tl, quad, angles_on, &fb);
+    memcpy(told[0], m->tri[lm], sizeof told[0]);
+    memcpy(told[1], m->tri[lp], sizeof told[1]);
+    const int32_t *trm = told[0], *trp = told[1];
     const double ebind_old = v->ebind[b];
 
     /* topology update (reference §6.3), keeping stars aligned with rings */
@@ -604,13 +708,16 @@ TS_HOT static ts_move_result flip(ts_vesicle *v, int32_t b, ts_rng *rng, double 
     replace3(m->tri[lm], it, kp); /* (kp, km, k) */
     replace3(m->tri[lp], k, km);  /* (it, km, kp) */
 
-    const bool ok = ts_geom_triangle(v, lm) & ts_geom_triangle(v, lp);
+    const bool ok = ts_geom_triangle_inline(v, lm) & ts_geom_triangle_inline(v, lp);
     if (ts_scheme_has_edges(v)) flip_edges(v, km, kp, quad);
     double dE = ok ? 0.0 : NAN; /* a degenerate new triangle is rejected as non-finite */
+    if (p->scheme == TS_SCHEME_COTAN)
+        flip_star_sums(v, tl, told, &fb, quad, angles_on);
+    else
+        for (int q = 0; q < 4; q++) ts_geom_vertex(v, quad[q]);
     for (int q = 0; q < 4; q++) {
-        ts_geom_vertex(v, quad[q]);
         v->ebend[quad[q]] = ts_energy_bending(v, quad[q]);
-        dE += v->ebend[quad[q]] - ebend_old[q];
+        dE += v->ebend[quad[q]] - fb.ebend[q];
     }
     double ebind_new = ts_energy_binding(v, km, kp);
     dE += ebind_new - ebind_old;
@@ -648,21 +755,14 @@ TS_HOT static ts_move_result flip(ts_vesicle *v, int32_t b, ts_rng *rng, double 
     goto done;
 
 restore:
-    /* Restore the topology, then re-derive the two triangles' and the four vertices' caches: the same
-     * inputs through the same functions give back the previous bits (about 1 in 10 flips that reach
-     * the energy is rejected, so this is cheaper than backing the caches up every time). */
+    /* Restore the topology and the backed-up caches of the two triangles and four vertices. */
     for (int q = 0; q < 4; q++) load_row(m, quad[q], &rb[q]);
-    memcpy(m->tri[lm], trm, sizeof trm);
-    memcpy(m->tri[lp], trp, sizeof trp);
-    ts_geom_triangle(v, lm);
-    ts_geom_triangle(v, lp);
+    memcpy(m->tri[lm], told[0], sizeof told[0]);
+    memcpy(m->tri[lp], told[1], sizeof told[1]);
+    flip_load(v, tl, quad, angles_on, &fb);
     if (ts_scheme_has_edges(v)) flip_edges(v, it, k, quad);
     v->estretch[lm] = stretch_m;
     v->estretch[lp] = stretch_p;
-    for (int q = 0; q < 4; q++) {
-        ts_geom_vertex(v, quad[q]);
-        v->ebend[quad[q]] = ebend_old[q];
-    }
 done:
     v->count.flip_result[r]++;
     return r;
