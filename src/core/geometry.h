@@ -62,11 +62,8 @@ static inline bool ts_geom_needs_angles(const ts_vesicle *v)
 #if !(defined(__GNUC__) || defined(__clang__))
 #error "trisurf's geometry kernels need the GCC/Clang vector extensions"
 #endif
-/* The vector helpers are always inlined, so passing vectors by value never crosses a call: GCC's
- * note that this would change the ABI without AVX does not apply. */
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wpsabi"
-#endif
+/* The vector helpers are always inlined, so passing vectors by value never crosses a call (the
+ * build turns off GCC's ABI note, -Wno-psabi). */
 typedef double ts_v4d __attribute__((vector_size(32)));
 typedef int64_t ts_v4i __attribute__((vector_size(32)));
 
@@ -199,6 +196,101 @@ TS_INLINE bool ts_geom_tri_compute(const double *a, const double *b, const doubl
         }
     }
     return ok;
+}
+
+#define TS_TRI_SOA ((TS_MAX_VALENCE + 3) / 4 * 4) /* a star's triangles, rounded up to whole batches */
+
+/* Four triangles at once, one per lane, with the IEEE operations of ts_geom_tri_compute in the same
+ * order (so the same bits, up to the sign of an exact zero dot product): P[k][l] is corner k of
+ * triangle l. Writes area, volume, normal, cotangents, len = 2 area and the three corner dot products
+ * (for angles) of triangle l to entry j0 + l of o's arrays, and its fixed-point rows into f[l]. Returns the mask of lanes
+ * that pass the test of ts_geom_tri_compute; the rows of a lane that fails are not saturated (the
+ * vertex move rejects such a move). */
+typedef struct ts_tri_soa {
+    double area[TS_TRI_SOA], vol[TS_TRI_SOA], normal[3][TS_TRI_SOA], cot[3][TS_TRI_SOA], len[TS_TRI_SOA],
+        dot[3][TS_TRI_SOA];
+} ts_tri_soa;
+
+/* Four lanes of 4 x 4 int64 rows, transposed: out[l] = (a[l], b[l], c[l], d[l]). */
+TS_INLINE void ts_v4i_transpose_store(ts_v4i a, ts_v4i b, ts_v4i c, ts_v4i d, int64_t *out0, int64_t *out1,
+                                      int64_t *out2, int64_t *out3)
+{
+    const ts_v4i lo = {0, 4, 2, 6}, hi = {1, 5, 3, 7}, first = {0, 1, 4, 5}, second = {2, 3, 6, 7};
+    const ts_v4i t0 = __builtin_shuffle(a, b, lo), t1 = __builtin_shuffle(a, b, hi);
+    const ts_v4i t2 = __builtin_shuffle(c, d, lo), t3 = __builtin_shuffle(c, d, hi);
+    const ts_v4i r0 = __builtin_shuffle(t0, t2, first), r2 = __builtin_shuffle(t0, t2, second);
+    const ts_v4i r1 = __builtin_shuffle(t1, t3, first), r3 = __builtin_shuffle(t1, t3, second);
+    memcpy(out0, &r0, sizeof r0);
+    memcpy(out1, &r1, sizeof r1);
+    memcpy(out2, &r2, sizeof r2);
+    memcpy(out3, &r3, sizeof r3);
+}
+
+TS_INLINE ts_v4d ts_v4d_select(ts_v4i mask, ts_v4d a, ts_v4d b)
+{
+    return (ts_v4d)(((ts_v4i)a & mask) | ((ts_v4i)b & ~mask));
+}
+
+TS_INLINE void ts_v4d_store(double *p, ts_v4d a)
+{
+    memcpy(p, &a, sizeof a);
+}
+
+TS_INLINE int ts_geom_tri_compute4(const double *const P[3][4], ts_tri_soa *o, int j0, ts_tri_fix f[4])
+{
+#define TS_GATHER(k, d) ((ts_v4d){P[k][0][d], P[k][1][d], P[k][2][d], P[k][3][d]})
+    const ts_v4d ax = TS_GATHER(0, 0), ay = TS_GATHER(0, 1), az = TS_GATHER(0, 2);
+    const ts_v4d bx = TS_GATHER(1, 0), by = TS_GATHER(1, 1), bz = TS_GATHER(1, 2);
+    const ts_v4d cx = TS_GATHER(2, 0), cy = TS_GATHER(2, 1), cz = TS_GATHER(2, 2);
+#undef TS_GATHER
+    const ts_v4d abx = bx - ax, aby = by - ay, abz = bz - az;
+    const ts_v4d acx = cx - ax, acy = cy - ay, acz = cz - az;
+    const ts_v4d bcx = cx - bx, bcy = cy - by, bcz = cz - bz;
+    const ts_v4d crx = aby * acz - abz * acy, cry = abz * acx - abx * acz, crz = abx * acy - aby * acx;
+#define TS_DOT(ux, uy, uz, wx, wy, wz) ((ux) * (wx) + (uy) * (wy) + (uz) * (wz))
+    const ts_v4d crcr = TS_DOT(crx, cry, crz, crx, cry, crz), acr = TS_DOT(ax, ay, az, crx, cry, crz);
+    const ts_v4d dab = TS_DOT(abx, aby, abz, acx, acy, acz), dabbc = TS_DOT(abx, aby, abz, bcx, bcy, bcz);
+    const ts_v4d dcc = TS_DOT(acx, acy, acz, bcx, bcy, bcz);
+    const ts_v4d lab = TS_DOT(abx, aby, abz, abx, aby, abz), lac = TS_DOT(acx, acy, acz, acx, acy, acz);
+    const ts_v4d lbc = TS_DOT(bcx, bcy, bcz, bcx, bcy, bcz);
+#undef TS_DOT
+    const ts_v4d len = {sqrt(crcr[0]), sqrt(crcr[1]), sqrt(crcr[2]), sqrt(crcr[3])};
+    const ts_v4d inv = 1.0 / len;
+    const ts_v4d nx = crx * inv, ny = cry * inv, nz = crz * inv;
+    ts_v4d_store(o->normal[0] + j0, nx);
+    ts_v4d_store(o->normal[1] + j0, ny);
+    ts_v4d_store(o->normal[2] + j0, nz);
+    ts_v4d_store(o->area + j0, 0.5 * len);
+    ts_v4d_store(o->vol + j0, -acr * (1.0 / 6.0));
+    ts_v4d_store(o->len + j0, len);
+    const ts_v4d dbb = -dabbc;
+    ts_v4d_store(o->dot[0] + j0, dab);
+    ts_v4d_store(o->dot[1] + j0, dbb);
+    ts_v4d_store(o->dot[2] + j0, dcc);
+    const ts_v4d ca = dab * inv, cb = dbb * inv, cc = dcc * inv;
+    ts_v4d_store(o->cot[0] + j0, ca);
+    ts_v4d_store(o->cot[1] + j0, cb);
+    ts_v4d_store(o->cot[2] + j0, cc);
+    /* corner rows as in ts_geom_tri_compute: i = a: b - a, c - a; i = b: c - b, a - b; i = c: a - c, b - c */
+    const ts_v4d r0x = (abx * cc + acx * cb) * 0.5, r0y = (aby * cc + acy * cb) * 0.5, r0z = (abz * cc + acz * cb) * 0.5;
+    const ts_v4d r0a = (lab * cc + lac * cb) * 0.125;
+    const ts_v4d r1x = (bcx * ca + (abx * -1.0) * cc) * 0.5, r1y = (bcy * ca + (aby * -1.0) * cc) * 0.5;
+    const ts_v4d r1z = (bcz * ca + (abz * -1.0) * cc) * 0.5, r1a = (lbc * ca + lab * cc) * 0.125;
+    const ts_v4d r2x = ((acx * -1.0) * cb + (bcx * -1.0) * ca) * 0.5, r2y = ((acy * -1.0) * cb + (bcy * -1.0) * ca) * 0.5;
+    const ts_v4d r2z = ((acz * -1.0) * cb + (bcz * -1.0) * ca) * 0.5, r2a = (lac * cb + lbc * ca) * 0.125;
+    ts_v4i_transpose_store(ts_fix4(r0x), ts_fix4(r0y), ts_fix4(r0z), ts_fix4(r0a), f[0].rows[0], f[1].rows[0],
+                           f[2].rows[0], f[3].rows[0]);
+    ts_v4i_transpose_store(ts_fix4(r1x), ts_fix4(r1y), ts_fix4(r1z), ts_fix4(r1a), f[0].rows[1], f[1].rows[1],
+                           f[2].rows[1], f[3].rows[1]);
+    ts_v4i_transpose_store(ts_fix4(r2x), ts_fix4(r2y), ts_fix4(r2z), ts_fix4(r2a), f[0].rows[2], f[1].rows[2],
+                           f[2].rows[2], f[3].rows[2]);
+    const ts_v4d zero = {0.0, 0.0, 0.0, 0.0};
+    ts_v4i_transpose_store(ts_fix4(nx), ts_fix4(ny), ts_fix4(nz), ts_fix4(zero * inv), f[0].rows[3], f[1].rows[3],
+                           f[2].rows[3], f[3].rows[3]);
+    ts_v4d lmax = ts_v4d_select(lab > lac, lab, lac);
+    lmax = ts_v4d_select(lmax > lbc, lmax, lbc);
+    const ts_v4i ok = lmax * lmax + 1.0 < len * TS_FIX_LIMIT;
+    return (ok[0] ? 1 : 0) | (ok[1] ? 2 : 0) | (ok[2] ? 4 : 0) | (ok[3] ? 8 : 0);
 }
 
 /* Star sums of a vertex in fixed point: lanes 0-2 curvature vector, 3 dual area, 4-6 sum of inward

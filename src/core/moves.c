@@ -157,21 +157,39 @@ TS_HOT static ts_move_result vertex_eval_cotan(ts_vesicle *v, int32_t i, const d
     /* Trial star triangles in their stored corner order, as a full recomputation computes them.
      * star[j] = (i, ring[j], ring[j+1]) up to rotation: corner ci[j] is i, the next corner ring[j],
      * the one after ring[j+1]. */
-    ts_tri_geom tg[TS_MAX_VALENCE];
-    ts_tri_fix tf[TS_MAX_VALENCE];
+    ts_tri_soa tg;
+    ts_tri_fix tf[TS_TRI_SOA];
     int64_t taf[TS_MAX_VALENCE][3];
+    double tangle[TS_MAX_VALENCE][3];
     double tstretch[TS_MAX_VALENCE];
     double dV = 0, dA = 0, dS = 0;
     bool ok = true;
+    for (int b = 0; 4 * b < nn; b++) { /* four triangles a batch; a short batch repeats its first */
+        const double *P[3][4];
+        for (int l = 0; l < 4; l++) {
+            const int j = 4 * b + l < nn ? 4 * b + l : 4 * b;
+            const int32_t *T = m->tri[star[j]];
+            P[0][l] = x[T[0]], P[1][l] = x[T[1]], P[2][l] = x[T[2]];
+        }
+        const int lanes = nn - 4 * b < 4 ? nn - 4 * b : 4, want = (1 << lanes) - 1;
+        ok &= (ts_geom_tri_compute4((const double *const(*)[4])P, &tg, 4 * b, &tf[4 * b]) & want) == want;
+    }
     for (int j = 0; j < nn; j++) {
         const int32_t t = star[j];
-        const int32_t *T = m->tri[t];
-        ok &= ts_geom_tri_compute(x[T[0]], x[T[1]], x[T[2]], angles_on, &tg[j], &tf[j], taf[j]);
-        dV += tg[j].vol - v->tvol[t];
-        dA += tg[j].area - v->tarea[t];
+        dV += tg.vol[j] - v->tvol[t];
+        dA += tg.area[j] - v->tarea[t];
         if (p->stretch_on) {
-            tstretch[j] = ts_energy_stretching(v, tg[j].area);
+            tstretch[j] = ts_energy_stretching(v, tg.area[j]);
             dS += tstretch[j] - v->estretch[t];
+        }
+        if (angles_on) {
+            const ts_v4d an = {atan2(tg.len[j], tg.dot[0][j]), atan2(tg.len[j], tg.dot[1][j]),
+                               atan2(tg.len[j], tg.dot[2][j]), 0.0};
+            const ts_v4i aq = ts_fix4(an);
+            for (int k = 0; k < 3; k++) {
+                tangle[j][k] = an[k];
+                taf[j][k] = aq[k];
+            }
         }
     }
     if (!ok) return reject_degenerate(info);
@@ -233,13 +251,15 @@ TS_HOT static ts_move_result vertex_eval_cotan(ts_vesicle *v, int32_t i, const d
     /* accept: commit the trial triangles and vertices */
     for (int j = 0; j < nn; j++) {
         const int32_t t = star[j];
-        memcpy(v->tnormal[t], tg[j].normal, sizeof tg[j].normal);
-        v->tarea[t] = tg[j].area;
-        v->tvol[t] = tg[j].vol;
-        memcpy(v->tcot[t], tg[j].cot, sizeof tg[j].cot);
+        for (int k = 0; k < 3; k++) {
+            v->tnormal[t][k] = tg.normal[k][j];
+            v->tcot[t][k] = tg.cot[k][j];
+        }
+        v->tarea[t] = tg.area[j];
+        v->tvol[t] = tg.vol[j];
         v->tfix[t] = tf[j];
         if (angles_on) {
-            memcpy(v->tangle[t], tg[j].angle, sizeof tg[j].angle);
+            memcpy(v->tangle[t], tangle[j], sizeof tangle[j]);
             memcpy(v->tafix[t], taf[j], sizeof taf[j]);
         }
         if (p->stretch_on) v->estretch[t] = tstretch[j];
