@@ -92,11 +92,16 @@ TS_INLINE ts_v4i ts_fix4(ts_v4d x)
     return (ts_v4i)(x * TS_FIX_SCALE + TS_FIX_MAGIC) - TS_FIX_MAGIC_BITS;
 }
 
+TS_INLINE ts_v4d ts_unfix4v(ts_v4i b)
+{
+    return ((ts_v4d)(b + TS_FIX_MAGIC_BITS) - TS_FIX_MAGIC) * (1.0 / TS_FIX_SCALE);
+}
+
 TS_INLINE ts_v4d ts_unfix4(const int64_t q[4])
 {
     ts_v4i b;
     memcpy(&b, q, sizeof b);
-    return ((ts_v4d)(b + TS_FIX_MAGIC_BITS) - TS_FIX_MAGIC) * (1.0 / TS_FIX_SCALE);
+    return ts_unfix4v(b);
 }
 
 /* s = a + (b - c) + (d - e), four int64 lanes (the order of integer additions does not matter) */
@@ -224,6 +229,18 @@ TS_INLINE void ts_v4i_transpose_store(ts_v4i a, ts_v4i b, ts_v4i c, ts_v4i d, in
     memcpy(out1, &r1, sizeof r1);
     memcpy(out2, &r2, sizeof r2);
     memcpy(out3, &r3, sizeof r3);
+}
+
+/* In-register 4 x 4 transpose: out[k] = (in[0][k], in[1][k], in[2][k], in[3][k]). */
+TS_INLINE void ts_v4i_transpose(const ts_v4i in[4], ts_v4i out[4])
+{
+    const ts_v4i lo = {0, 4, 2, 6}, hi = {1, 5, 3, 7}, first = {0, 1, 4, 5}, second = {2, 3, 6, 7};
+    const ts_v4i t0 = __builtin_shuffle(in[0], in[1], lo), t1 = __builtin_shuffle(in[0], in[1], hi);
+    const ts_v4i t2 = __builtin_shuffle(in[2], in[3], lo), t3 = __builtin_shuffle(in[2], in[3], hi);
+    out[0] = __builtin_shuffle(t0, t2, first);
+    out[2] = __builtin_shuffle(t0, t2, second);
+    out[1] = __builtin_shuffle(t1, t3, first);
+    out[3] = __builtin_shuffle(t1, t3, second);
 }
 
 TS_INLINE ts_v4d ts_v4d_select(ts_v4i mask, ts_v4d a, ts_v4d b)

@@ -131,6 +131,44 @@ static inline ts_move_result vertex_decide(ts_vesicle *v, int32_t i, const doubl
     return TS_MOVE_ACCEPTED;
 }
 
+/* The trial geometry and bending energy of the moved vertex and its ring, by slot q (0: the vertex,
+ * q: ring[q-1]), padded to whole batches of four. */
+#define VTX_SOA ((TS_MAX_VALENCE + 1 + 3) / 4 * 4)
+typedef struct vtx_soa {
+    double area[VTX_SOA], curv[VTX_SOA], gauss[VTX_SOA], normal[3][VTX_SOA], eb[VTX_SOA];
+} vtx_soa;
+
+/* Slots q0 .. q0 + 3 four lanes at once, with the operations of ts_geom_vertex_eval and
+ * ts_energy_bending_of in the same order (so the same bits); only without angles (no Gaussian term). */
+TS_INLINE void vertex_eval4(const ts_vesicle *v, const ts_star_fix *S, const int32_t *vid, int q0, vtx_soa *o)
+{
+    ts_v4i lo[4], hi[4];
+    for (int l = 0; l < 4; l++) {
+        memcpy(&lo[l], S[q0 + l].s, sizeof lo[l]);
+        memcpy(&hi[l], S[q0 + l].s + 4, sizeof hi[l]);
+    }
+    ts_v4i ih[4], in[4];
+    ts_v4i_transpose(lo, ih);
+    ts_v4i_transpose(hi, in);
+    const ts_v4d h0 = ts_unfix4v(ih[0]), h1 = ts_unfix4v(ih[1]), h2 = ts_unfix4v(ih[2]), area = ts_unfix4v(ih[3]);
+    const ts_v4d n0 = ts_unfix4v(in[0]), n1 = ts_unfix4v(in[1]), n2 = ts_unfix4v(in[2]);
+    const ts_v4d hh = h0 * h0 + h1 * h1 + h2 * h2, nh = n0 * h0 + n1 * h1 + n2 * h2, nq = n0 * n0 + n1 * n1 + n2 * n2;
+    const ts_v4d hl = {sqrt(hh[0]), sqrt(hh[1]), sqrt(hh[2]), sqrt(hh[3])};
+    const ts_v4d nl = {sqrt(nq[0]), sqrt(nq[1]), sqrt(nq[2]), sqrt(nq[3])};
+    const ts_v4d one = {1.0, 1.0, 1.0, 1.0};
+    const ts_v4d curv = ts_v4d_select(nh >= 0.0, one, -one) * hl;
+    const ts_v4d ninv = -1.0 / nl;
+    const ts_v4d c0 = {v->c0[vid[q0]], v->c0[vid[q0 + 1]], v->c0[vid[q0 + 2]], v->c0[vid[q0 + 3]]};
+    const ts_v4d kappa = {v->kappa[vid[q0]], v->kappa[vid[q0 + 1]], v->kappa[vid[q0 + 2]], v->kappa[vid[q0 + 3]]};
+    const ts_v4d d = curv / area - c0;
+    ts_v4d_store(o->area + q0, area);
+    ts_v4d_store(o->curv + q0, curv);
+    ts_v4d_store(o->normal[0] + q0, n0 * ninv);
+    ts_v4d_store(o->normal[1] + q0, n1 * ninv);
+    ts_v4d_store(o->normal[2] + q0, n2 * ninv);
+    ts_v4d_store(o->eb + q0, 0.5 * kappa * d * d * area);
+}
+
 /* A trial triangle too close to degenerate for the star sums (geometry.h): the energy change is
  * undefined, the move is rejected as non-finite. */
 static inline ts_move_result reject_degenerate(ts_move_info *info)
@@ -197,9 +235,8 @@ TS_HOT static ts_move_result vertex_eval_cotan(ts_vesicle *v, int32_t i, const d
     /* Trial star sums: vertex i from its new triangles; ring neighbour k = ring[j] from its cached sum
      * and the change of the two triangles it shares with i, star[j] (k at the corner after i) and
      * star[j-1] (k at the corner before i). Integer sums, so both are exact (geometry.h). */
-    ts_star_fix S[TS_MAX_VALENCE + 1];
-    ts_vtx_geom g[TS_MAX_VALENCE + 1];
-    double eb[TS_MAX_VALENCE + 1];
+    ts_star_fix S[VTX_SOA];
+    int32_t vid[VTX_SOA];
     {
         int64_t *s = S[0].s;
         memset(s, 0, sizeof S[0]);
@@ -209,10 +246,8 @@ TS_HOT static ts_move_result vertex_eval_cotan(ts_vesicle *v, int32_t i, const d
         }
         if (angles_on)
             for (int j = 0; j < nn; j++) s[7] += taf[j][ci[j]];
+        vid[0] = i;
     }
-    ts_geom_vertex_eval(&S[0], angles_on, &g[0]);
-    eb[0] = ts_energy_bending_of(v, i, g[0].area, g[0].curv, g[0].gauss);
-    double dE = eb[0] - v->ebend[i];
     for (int j = 0; j < nn; j++) {
         const int32_t k = ring[j];
         const int jm = j > 0 ? j - 1 : nn - 1;
@@ -226,10 +261,26 @@ TS_HOT static ts_move_result vertex_eval_cotan(ts_vesicle *v, int32_t i, const d
         ts_fix4_update(s, sk, na, oa, nb, ob);
         ts_fix4_update(s + 4, sk + 4, nna, ona, nnb, onb);
         if (angles_on) s[7] += (taf[j][ca] - v->tafix[star[j]][ca]) + (taf[jm][cb] - v->tafix[star[jm]][cb]);
-        ts_geom_vertex_eval(&S[j + 1], angles_on, &g[j + 1]);
-        eb[j + 1] = ts_energy_bending_of(v, k, g[j + 1].area, g[j + 1].curv, g[j + 1].gauss);
-        dE += eb[j + 1] - v->ebend[k];
+        vid[j + 1] = k;
     }
+    vtx_soa g;
+    if (!angles_on) {
+        for (int q = nn + 1; q < VTX_SOA; q++) S[q] = S[0], vid[q] = i; /* padding lanes */
+        int q = 0;
+        do vertex_eval4(v, S, vid, q, &g); /* slot 0 always: the compiler sees g written */
+        while ((q += 4) <= nn);
+    } else {
+        int q = 0;
+        do { /* with angles: one vertex at a time, Gaussian term included */
+            ts_vtx_geom gq;
+            ts_geom_vertex_eval(&S[q], true, &gq);
+            g.area[q] = gq.area, g.curv[q] = gq.curv, g.gauss[q] = gq.gauss;
+            for (int k = 0; k < 3; k++) g.normal[k][q] = gq.normal[k];
+            g.eb[q] = ts_energy_bending_of(v, vid[q], gq.area, gq.curv, gq.gauss);
+        } while (++q <= nn);
+    }
+    double dE = g.eb[0] - v->ebend[i];
+    for (int q = 1; q <= nn; q++) dE += g.eb[q] - v->ebend[vid[q]];
 
     /* The active force's direction reads the trial normals of i and its ring from v->normal
      * (reference §5.4 step 7): put them in place for it, and back if the move is rejected. */
@@ -237,15 +288,15 @@ TS_HOT static ts_move_result vertex_eval_cotan(ts_vesicle *v, int32_t i, const d
     double nold[TS_MAX_VALENCE + 1][3];
     if (force_on)
         for (int q = 0; q <= nn; q++) {
-            double *nq = v->normal[q == 0 ? i : ring[q - 1]];
+            double *nq = v->normal[vid[q]];
             memcpy(nold[q], nq, sizeof nold[q]);
-            memcpy(nq, g[q].normal, sizeof g[q].normal);
+            for (int k = 0; k < 3; k++) nq[k] = g.normal[k][q];
         }
     vertex_extra ex;
     ts_move_result r = vertex_decide(v, i, dx, xn, dV, dA, dS, dE, rng, u_fixed, info, &ex);
     if (r != TS_MOVE_ACCEPTED) {
         if (force_on)
-            for (int q = 0; q <= nn; q++) memcpy(v->normal[q == 0 ? i : ring[q - 1]], nold[q], sizeof nold[q]);
+            for (int q = 0; q <= nn; q++) memcpy(v->normal[vid[q]], nold[q], sizeof nold[q]);
         return r;
     }
     /* accept: commit the trial triangles and vertices */
@@ -265,10 +316,13 @@ TS_HOT static ts_move_result vertex_eval_cotan(ts_vesicle *v, int32_t i, const d
         if (p->stretch_on) v->estretch[t] = tstretch[j];
     }
     for (int q = 0; q <= nn; q++) {
-        const int32_t k = q == 0 ? i : ring[q - 1];
+        const int32_t k = vid[q];
         v->vfix[k] = S[q];
-        ts_geom_vertex_store(v, k, &g[q], angles_on);
-        v->ebend[k] = eb[q];
+        v->area[k] = g.area[q];
+        v->curv[k] = g.curv[q];
+        if (angles_on) v->gauss[k] = g.gauss[q];
+        for (int c = 0; c < 3; c++) v->normal[k][c] = g.normal[c][q];
+        v->ebend[k] = g.eb[q];
     }
     vertex_accept(v, i, dV, dA, &ex);
     return TS_MOVE_ACCEPTED;
