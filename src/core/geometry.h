@@ -253,7 +253,7 @@ TS_INLINE void ts_v4d_store(double *p, ts_v4d a)
     memcpy(p, &a, sizeof a);
 }
 
-TS_INLINE int ts_geom_tri_compute4(const double *const P[3][4], ts_tri_soa *o, int j0, ts_tri_fix f[4])
+TS_INLINE int ts_geom_tri_compute4(const double *P[3][4], ts_tri_soa *o, int j0, ts_tri_fix f[4])
 {
 #define TS_GATHER(k, d) ((ts_v4d){P[k][0][d], P[k][1][d], P[k][2][d], P[k][3][d]})
     const ts_v4d ax = TS_GATHER(0, 0), ay = TS_GATHER(0, 1), az = TS_GATHER(0, 2);

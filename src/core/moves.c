@@ -210,7 +210,7 @@ TS_HOT static ts_move_result vertex_eval_cotan(ts_vesicle *v, int32_t i, const d
             P[0][l] = x[T[0]], P[1][l] = x[T[1]], P[2][l] = x[T[2]];
         }
         const int lanes = nn - 4 * b < 4 ? nn - 4 * b : 4, want = (1 << lanes) - 1;
-        ok &= (ts_geom_tri_compute4((const double *const(*)[4])P, &tg, 4 * b, &tf[4 * b]) & want) == want;
+        ok &= (ts_geom_tri_compute4(P, &tg, 4 * b, &tf[4 * b]) & want) == want;
     }
     for (int j = 0; j < nn; j++) {
         const int32_t t = star[j];

@@ -1,11 +1,14 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later
  * Geometry: the bipyramid projected onto a sphere of radius R. Area -> 4 pi R^2, volume -> 4 pi R^3/3,
  * bending energy -> 8 pi kappa (c0 = 0) and 2 pi kappa (2 - c0 R)^2, with errors that shrink with
- * nshell. Tolerances are stated in docs/validation.md. Also a Gauss-Bonnet identity (exact). */
+ * nshell. Tolerances are stated in docs/validation.md. Also a Gauss-Bonnet identity (exact), and the
+ * batch triangle kernel against the single one. */
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 
 #include "energy.h"
+#include "geometry.h"
 #include "harness.h"
 #include "rng.h"
 #include "vesicle.h"
@@ -107,4 +110,47 @@ static void gauss_bonnet(void)
     ts_rng_destroy(rng);
 }
 
-TEST_MAIN("geometry", sphere_converges, scale_invariance, gauss_bonnet)
+/* The four-lane triangle kernel of the vertex move has the bits of the one-triangle kernel that a full
+ * recomputation uses (geometry.h), on random triangles, acute and obtuse, in any corner order; and
+ * the fixed-point conversion is exact on integers and rounds to the nearest multiple of 2^-40. */
+static void kernels_agree(void)
+{
+    ts_rng *rng = ts_rng_create(5);
+    int mismatches = 0, obtuse = 0;
+    for (int trial = 0; trial < 20000; trial++) {
+        double pos[4][3][3];
+        const double *P[3][4];
+        for (int l = 0; l < 4; l++)
+            for (int k = 0; k < 3; k++) {
+                for (int d = 0; d < 3; d++) pos[l][k][d] = (trial % 2 ? 20.0 : 2.0) * (ts_rng_uniform(rng) - 0.5);
+                P[k][l] = pos[l][k];
+            }
+        ts_tri_soa o;
+        ts_tri_fix f4[4];
+        const int mask = ts_geom_tri_compute4(P, &o, 0, f4);
+        for (int l = 0; l < 4; l++) {
+            ts_tri_geom g;
+            ts_tri_fix f;
+            int64_t af[3];
+            const bool ok = ts_geom_tri_compute(pos[l][0], pos[l][1], pos[l][2], false, &g, &f, af);
+            obtuse += g.cot[0] < 0 || g.cot[1] < 0 || g.cot[2] < 0;
+            bool same = ok == ((mask >> l) & 1) && g.area == o.area[l] && g.vol == o.vol[l];
+            for (int k = 0; k < 3; k++) same = same && g.normal[k] == o.normal[k][l] && g.cot[k] == o.cot[k][l];
+            if (ok) same = same && memcmp(&f, &f4[l], sizeof f) == 0;
+            mismatches += !same;
+        }
+    }
+    fprintf(stderr, "  80000 triangles (%d obtuse): %d differ between the kernels\n", obtuse, mismatches);
+    CHECK(obtuse > 10000);
+    CHECK(mismatches == 0);
+    /* conversions */
+    const ts_v4d x = {1.0, -3.0 * 0x1p-40, 0x1p-41 + 0x1p-43, -1000.25};
+    const ts_v4i q = ts_fix4(x);
+    CHECK(q[0] == INT64_C(1) << 40 && q[1] == -3 && q[2] == 1 && q[3] == -(INT64_C(4001) << 38));
+    const int64_t big[4] = {(INT64_C(1) << 51) - 1, -((INT64_C(1) << 51) - 1), 12345, 0};
+    const ts_v4d y = ts_unfix4(big);
+    for (int l = 0; l < 4; l++) CHECK(y[l] == (double)big[l] * 0x1p-40);
+    ts_rng_destroy(rng);
+}
+
+TEST_MAIN("geometry", sphere_converges, scale_invariance, gauss_bonnet, kernels_agree)
