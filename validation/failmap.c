@@ -14,6 +14,7 @@
 #include <string.h>
 
 #include "energy.h"
+#include "geometry.h"
 #include "rng.h"
 #include "sweep.h"
 #include "valid.h"
@@ -48,8 +49,10 @@ static void mesh_quality(const ts_vesicle *v, fm_row *r, double *wsum)
     int32_t obtuse = 0, degen = 0;
     for (int32_t t = 0; t < nt; t++) {
         bool obt = false, dg = false;
+        double cot[3];
+        ts_geom_triangle_shape(v, t, NULL, cot);
         for (int k = 0; k < 3; k++) {
-            const double c = v->tcot[t][k];
+            const double c = cot[k];
             const double ang = atan2(1.0, c); /* corner angle in (0, pi) */
             if (!(ang >= amin)) amin = ang;
             if (!(c > 0)) obt = true;

@@ -60,7 +60,9 @@ static bool folded(const ts_vesicle *v, int32_t t)
     const int32_t *T = v->m.tri[t];
     double c[3];
     for (int k = 0; k < 3; k++) c[k] = v->m.x[T[0]][k] + v->m.x[T[1]][k] + v->m.x[T[2]][k];
-    return !(ts_geom_dot3(v->tnormal[t], c) < 0); /* the inward normal must point towards the origin */
+    double normal[3];
+    ts_geom_triangle_shape(v, t, normal, NULL);
+    return !(ts_geom_dot3(normal, c) < 0); /* the inward normal must point towards the origin */
 }
 
 /* the same from the positions (for a triangle whose cache is stale) */
@@ -78,8 +80,11 @@ static bool folded_at(const ts_mesh *m, int32_t t)
 int32_t ts_val_obtuse_triangles(const ts_vesicle *v)
 {
     int32_t n = 0;
-    for (int32_t t = 0; t < v->m.nt; t++)
-        n += v->tcot[t][0] < 0 || v->tcot[t][1] < 0 || v->tcot[t][2] < 0;
+    for (int32_t t = 0; t < v->m.nt; t++) {
+        double cot[3];
+        ts_geom_triangle_shape(v, t, NULL, cot);
+        n += cot[0] < 0 || cot[1] < 0 || cot[2] < 0;
+    }
     return n;
 }
 

@@ -28,6 +28,17 @@ bool ts_geom_triangle(ts_vesicle *v, int32_t t)
     return ts_geom_triangle_inline(v, t);
 }
 
+void ts_geom_triangle_shape(const ts_vesicle *v, int32_t t, double normal[3], double cot[3])
+{
+    const int32_t *T = v->m.tri[t];
+    ts_tri_geom g;
+    ts_tri_fix f;
+    int64_t af[3];
+    ts_geom_tri_compute(v->m.x[T[0]], v->m.x[T[1]], v->m.x[T[2]], false, &g, &f, af);
+    if (normal) memcpy(normal, g.normal, sizeof g.normal);
+    if (cot) memcpy(cot, g.cot, sizeof g.cot);
+}
+
 /* Cotangent scheme with the circumcentric dual area (REF §3.1): the star sums, exact in fixed point. */
 static void vertex_cotan(ts_vesicle *v, int32_t i)
 {

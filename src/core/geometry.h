@@ -365,17 +365,21 @@ TS_INLINE bool ts_geom_triangle_inline(ts_vesicle *v, int32_t t)
     ts_tri_geom g;
     const bool angles = ts_geom_needs_angles(v);
     const bool ok = ts_geom_tri_compute(v->m.x[T[0]], v->m.x[T[1]], v->m.x[T[2]], angles, &g, &v->tfix[t], v->tafix[t]);
-    memcpy(v->tnormal[t], g.normal, sizeof g.normal);
+    if (v->p.scheme != TS_SCHEME_COTAN) memcpy(v->tnormal[t], g.normal, sizeof g.normal);
     v->tarea[t] = g.area;
     v->tvol[t] = g.vol;
-    memcpy(v->tcot[t], g.cot, sizeof g.cot);
     if (angles) memcpy(v->tangle[t], g.angle, sizeof g.angle);
     return ok;
 }
 
-/* Recompute normal, area, volume, cotangents, fixed-point contributions (and angles if needed) of
- * triangle t. Returns false if the triangle is degenerate (ts_geom_tri_compute). */
+/* Recompute area, volume, fixed-point contributions, angles (if needed) and the normal (for the
+ * schemes that keep it) of triangle t. Returns false if the triangle is degenerate
+ * (ts_geom_tri_compute). */
 bool ts_geom_triangle(ts_vesicle *v, int32_t t);
+
+/* Inward unit normal and corner cotangents of triangle t from the positions, with the bits a cache
+ * would hold (diagnostics and tests; the moves do not keep them for the cotangent scheme). */
+void ts_geom_triangle_shape(const ts_vesicle *v, int32_t t, double normal[3], double cot[3]);
 
 /* The curvature scheme: recompute area, integrated curvature, Gaussian curvature and outward normal of
  * vertex i from its star's cached triangle data (ts_geom_triangle first for any triangle that changed);

@@ -302,10 +302,6 @@ TS_HOT static ts_move_result vertex_eval_cotan(ts_vesicle *v, int32_t i, const d
     /* accept: commit the trial triangles and vertices */
     for (int j = 0; j < nn; j++) {
         const int32_t t = star[j];
-        for (int k = 0; k < 3; k++) {
-            v->tnormal[t][k] = tg.normal[k][j];
-            v->tcot[t][k] = tg.cot[k][j];
-        }
         v->tarea[t] = tg.area[j];
         v->tvol[t] = tg.vol[j];
         v->tfix[t] = tf[j];
@@ -608,7 +604,7 @@ static void flip_edges(ts_vesicle *v, int32_t a, int32_t c, const int32_t quad[4
 typedef struct flip_backup {
     ts_tri_fix tfix[2];
     int64_t tafix[2][3];
-    double tnormal[2][3], tarea[2], tvol[2], tcot[2][3], tangle[2][3];
+    double tnormal[2][3], tarea[2], tvol[2], tangle[2][3];
     ts_star_fix vfix[4];
     double area[4], curv[4], gauss[4], normal[4][3], ebend[4];
     uint8_t scorner[4][TS_MAX_VALENCE];
@@ -623,7 +619,6 @@ static void flip_save(const ts_vesicle *v, const int32_t tri[2], const int32_t q
         memcpy(b->tnormal[q], v->tnormal[t], sizeof b->tnormal[q]);
         b->tarea[q] = v->tarea[t];
         b->tvol[q] = v->tvol[t];
-        memcpy(b->tcot[q], v->tcot[t], sizeof b->tcot[q]);
         if (angles_on) {
             memcpy(b->tafix[q], v->tafix[t], sizeof b->tafix[q]);
             memcpy(b->tangle[q], v->tangle[t], sizeof b->tangle[q]);
@@ -650,7 +645,6 @@ static void flip_load(ts_vesicle *v, const int32_t tri[2], const int32_t quad[4]
         memcpy(v->tnormal[t], b->tnormal[q], sizeof b->tnormal[q]);
         v->tarea[t] = b->tarea[q];
         v->tvol[t] = b->tvol[q];
-        memcpy(v->tcot[t], b->tcot[q], sizeof b->tcot[q]);
         if (angles_on) {
             memcpy(v->tafix[t], b->tafix[q], sizeof b->tafix[q]);
             memcpy(v->tangle[t], b->tangle[q], sizeof b->tangle[q]);

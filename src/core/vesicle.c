@@ -38,7 +38,6 @@ int ts_vesicle_alloc(ts_vesicle *v, const ts_params *p, int32_t nv)
     v->tnormal = calloc(nt, sizeof *v->tnormal);
     v->tarea = calloc(nt, sizeof(double));
     v->tvol = calloc(nt, sizeof(double));
-    v->tcot = calloc(nt, sizeof *v->tcot);
     v->tangle = calloc(nt, sizeof *v->tangle);
     /* fixed-point rows on 64-byte boundaries (aligned_alloc needs a multiple of the alignment: both
      * records are multiples of 64 bytes) */
@@ -56,7 +55,7 @@ int ts_vesicle_alloc(ts_vesicle *v, const ts_params *p, int32_t nv)
     v->fws = ts_force_ws_create(nv);
     if (!v->species || !v->type || !v->c0 || !v->w || !v->f || !v->kappa || !v->kappa2 || !v->adw ||
         !v->area || !v->curv || !v->gauss || !v->normal || !v->ebend || !v->fdir || !v->eadh || !v->scorner ||
-        !v->tnormal || !v->tarea || !v->tvol || !v->tcot || !v->tangle || !v->tfix || !v->tafix || !v->vfix || !v->estretch || !v->tedge || !v->ebind || !v->bquad || !v->bflip || !v->tbond ||
+        !v->tnormal || !v->tarea || !v->tvol || !v->tangle || !v->tfix || !v->tafix || !v->vfix || !v->estretch || !v->tedge || !v->ebind || !v->bquad || !v->bflip || !v->tbond ||
         !v->fws) {
         ts_vesicle_free(v);
         return -1;
@@ -89,7 +88,6 @@ void ts_vesicle_free(ts_vesicle *v)
     free(v->tnormal);
     free(v->tarea);
     free(v->tvol);
-    free(v->tcot);
     free(v->tangle);
     free(v->tfix);
     free(v->tafix);
@@ -181,7 +179,7 @@ int ts_vesicle_check_caches(const ts_vesicle *v, const char **why)
         const int32_t *T = m->tri[t];
         ts_geom_tri_compute(m->x[T[0]], m->x[T[1]], m->x[T[2]], false, &g, &f, afix);
         if (memcmp(&f, &v->tfix[t], sizeof f) != 0) return *why = "tfix differs from a recomputation", 3;
-        if (memcmp(g.normal, v->tnormal[t], sizeof g.normal) != 0 || memcmp(g.cot, v->tcot[t], sizeof g.cot) != 0 ||
+        if ((v->p.scheme != TS_SCHEME_COTAN && memcmp(g.normal, v->tnormal[t], sizeof g.normal) != 0) ||
             g.area != v->tarea[t] || g.vol != v->tvol[t])
             return *why = "triangle cache differs from a recomputation", 4;
     }

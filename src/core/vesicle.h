@@ -63,10 +63,10 @@ typedef struct ts_vesicle {
     struct ts_star_fix *vfix; /* star sums of vertex i in fixed point (cotangent scheme; geometry.h): the
                                * exact sum of its star's tfix contributions */
     /* per-triangle caches */
-    double (*tnormal)[3];  /* inward unit normal */
+    double (*tnormal)[3];  /* inward unit normal; kept only for the schemes that read it (not the cotangent
+                            * scheme, whose normals are in tfix); ts_geom_triangle_shape computes it */
     double *tarea;
     double *tvol;          /* signed volume of the tetrahedron with the origin */
-    double (*tcot)[3];     /* cotangent of the angle at corner k */
     double (*tangle)[3];   /* corner angles (only with curvature_model 1/2) */
     struct ts_tri_fix *tfix; /* fixed-point contributions of triangle t to the star sums of its corners:
                               * curvature vector and circumcentric dual area per corner, normal

@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "energy.h"
+#include "geometry.h"
 #include "harness.h"
 #include "moves.h"
 #include "rng.h"
@@ -40,8 +41,11 @@ static double d2(const double *a, const double *b)
 static int32_t count_obtuse(const ts_vesicle *v)
 {
     int32_t n = 0;
-    for (int32_t t = 0; t < v->m.nt; t++)
-        n += v->tcot[t][0] < 0 || v->tcot[t][1] < 0 || v->tcot[t][2] < 0;
+    for (int32_t t = 0; t < v->m.nt; t++) {
+        double cot[3];
+        ts_geom_triangle_shape(v, t, NULL, cot);
+        n += cot[0] < 0 || cot[1] < 0 || cot[2] < 0;
+    }
     return n;
 }
 

@@ -63,7 +63,7 @@ static int same_state(const ts_vesicle *a, const ts_vesicle *b, bool totals)
         return 5;
     if (!SAME(a->fdir, b->fdir, nv) || !SAME(a->eadh, b->eadh, nv)) return 6;
     if (!SAME(a->tnormal, b->tnormal, nt) || !SAME(a->tarea, b->tarea, nt) || !SAME(a->tvol, b->tvol, nt) ||
-        !SAME(a->tcot, b->tcot, nt) || !SAME(a->tangle, b->tangle, nt) || !SAME(a->tfix, b->tfix, nt) ||
+        !SAME(a->tangle, b->tangle, nt) || !SAME(a->tfix, b->tfix, nt) ||
         !SAME(a->tafix, b->tafix, nt) || !SAME(a->vfix, b->vfix, nv) ||
         !SAME(a->estretch, b->estretch, nt))
         return 7;

@@ -227,7 +227,7 @@ static int same_state(const ts_vesicle *a, const ts_vesicle *b)
     if (!SAME(a->tnormal, b->tnormal, 24 * nt) || !SAME(a->tarea, b->tarea, 8 * nt) ||
         !SAME(a->tvol, b->tvol, 8 * nt))
         return 14;
-    if (!SAME(a->tcot, b->tcot, 24 * nt) || !SAME(a->tangle, b->tangle, 24 * nt) ||
+    if (!SAME(a->tangle, b->tangle, 24 * nt) ||
         !SAME(a->estretch, b->estretch, 8 * nt) || !SAME(a->tfix, b->tfix, 128 * nt) || !SAME(a->vfix, b->vfix, 64 * nv))
         return 15;
     if (!SAME(a->ebind, b->ebind, 8 * nb)) return 16;

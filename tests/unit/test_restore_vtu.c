@@ -175,7 +175,6 @@ static void compare_vesicles(const ts_vesicle *a, const ts_vesicle *b)
     CHECK(SAME(a->tnormal, b->tnormal, nt));
     CHECK(SAME(a->tarea, b->tarea, nt));
     CHECK(SAME(a->tvol, b->tvol, nt));
-    CHECK(SAME(a->tcot, b->tcot, nt));
     CHECK(SAME(a->estretch, b->estretch, nt));
     CHECK(SAME(a->ebind, b->ebind, nb));
     CHECK(a->volume == b->volume && a->total_area == b->total_area);

@@ -63,8 +63,9 @@ static int32_t folded_triangles(const ts_vesicle *v)
     int32_t n = 0;
     for (int32_t t = 0; t < v->m.nt; t++) {
         const int32_t *T = v->m.tri[t];
-        double c = 0;
-        for (int k = 0; k < 3; k++) c += v->tnormal[t][k] * (v->m.x[T[0]][k] + v->m.x[T[1]][k] + v->m.x[T[2]][k]);
+        double c = 0, normal[3];
+        ts_geom_triangle_shape(v, t, normal, NULL);
+        for (int k = 0; k < 3; k++) c += normal[k] * (v->m.x[T[0]][k] + v->m.x[T[1]][k] + v->m.x[T[2]][k]);
         n += !(c < 0);
     }
     return n;
