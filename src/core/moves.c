@@ -265,7 +265,7 @@ TS_HOT static ts_move_result vertex_eval_cotan(ts_vesicle *v, int32_t i, const d
     }
     vtx_soa g;
     if (!angles_on) {
-        for (int q = nn + 1; q < VTX_SOA; q++) S[q] = S[0], vid[q] = i; /* padding lanes */
+        for (int q = nn + 1; q % 4; q++) S[q] = S[0], vid[q] = i; /* pad the last batch */
         int q = 0;
         do vertex_eval4(v, S, vid, q, &g); /* slot 0 always: the compiler sees g written */
         while ((q += 4) <= nn);
