@@ -417,37 +417,8 @@ TS_HOT static ts_move_result vertex_move(ts_vesicle *v, int32_t i, const double 
     return r;
 }
 
-/* The sweep moves vertices in index order, and a move reads the caches of the vertex, its ring and
- * their stars, spread over a dozen arrays: too many streams for the hardware prefetcher once the mesh
- * outgrows the cache. Ask for the next vertices' data ahead (no effect on any result). */
-#define TS_PREFETCH_AHEAD 8
-static inline void prefetch_vertex(const ts_vesicle *v, int32_t i)
-{
-#if defined(__GNUC__) || defined(__clang__)
-    if (i >= v->m.nv) return;
-    const ts_mesh *m = &v->m;
-    const int nn = m->nn[i];
-    for (int j = 0; j < nn; j++) {
-        const int32_t k = m->ring[i][j], t = m->star[i][j];
-        __builtin_prefetch(m->x[k]);
-        __builtin_prefetch(&v->vfix[k]);
-        __builtin_prefetch(&v->ebend[k]);
-        __builtin_prefetch(&v->c0[k]);
-        __builtin_prefetch(&v->kappa[k]);
-        __builtin_prefetch(m->tri[t]);
-        __builtin_prefetch(&v->tfix[t]);
-        __builtin_prefetch(&v->tfix[t].rows[2]);
-        __builtin_prefetch(&v->tarea[t]);
-        __builtin_prefetch(&v->tvol[t]);
-    }
-#else
-    (void)v, (void)i;
-#endif
-}
-
 ts_move_result ts_move_vertex(ts_vesicle *v, int32_t i, ts_rng *rng, ts_move_info *info)
 {
-    prefetch_vertex(v, i + TS_PREFETCH_AHEAD);
     /* Proposal (reference §5.1): radius uniform in [0, stepsize], isotropic direction. The direction
      * by Marsaglia's method (Ann. Math. Stat. 43, 645, 1972) instead of the reference's angles: a point
      * (u1, u2) uniform in the unit disc, s = u1^2 + u2^2, gives the unit vector
