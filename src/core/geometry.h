@@ -49,8 +49,9 @@ static inline bool ts_geom_needs_angles(const ts_vesicle *v)
  * can update a neighbour's sum by the change of the two triangles it shares with the moved vertex
  * instead of re-adding the whole star, with the bits of a recomputation (docs/physics.md, "Numerics").
  * A contribution is rounded once, to the nearest multiple of 2^-40 (9.1e-13). ts_geom_tri_compute
- * accepts a triangle only if each of its contributions is below TS_FIX_LIMIT = 2^7 in magnitude, so a
- * sum of at most TS_MAX_VALENCE of them stays below 2^51 units, where the conversions below are exact. */
+ * accepts a triangle only if each of its curvature and area contributions is below TS_FIX_LIMIT = 2^7
+ * in magnitude (normals and angles are smaller), so a sum of at most TS_MAX_VALENCE of them stays
+ * below 2^51 units, where the conversions below are exact. */
 #define TS_FIX_BITS 40
 #define TS_FIX_SCALE ((double)(INT64_C(1) << TS_FIX_BITS))
 #define TS_FIX_LIMIT 0x1p7
@@ -71,6 +72,12 @@ typedef int64_t ts_v4i __attribute__((vector_size(32)));
 TS_INLINE ts_v4d ts_v4d_load3(const double *p)
 {
     return (ts_v4d){p[0], p[1], p[2], 0.0};
+}
+
+/* |x| per lane (clears the sign bits) */
+TS_INLINE ts_v4d ts_v4d_abs(ts_v4d x)
+{
+    return (ts_v4d)((ts_v4i)x & INT64_C(0x7fffffffffffffff));
 }
 
 /* Lane sums of four products whose last lane is 0: (sum p, sum q, sum r, sum s), each as
@@ -182,11 +189,10 @@ TS_INLINE bool ts_geom_tri_compute(const double *a, const double *b, const doubl
         ((ac4 * flip) * cb + (bc4 * flip) * ca) * w, /* i = c: a - c, b - c */
         n,
     };
-    /* |cot| <= lmax / len with lmax the largest squared edge, and |edge| <= sqrt(lmax), so every row
-     * entry is at most (lmax^2 + 1) / len; normals are at most 1 */
-    double lmax = lab > lac ? lab : lac;
-    lmax = lmax > lbc ? lmax : lbc;
-    const bool ok = lmax * lmax + 1.0 < len * TS_FIX_LIMIT;
+    /* every row entry below TS_FIX_LIMIT in magnitude (false for NaN); normals are then at most 1 */
+    const ts_v4i okv = (ts_v4d_abs(r[0]) < TS_FIX_LIMIT) & (ts_v4d_abs(r[1]) < TS_FIX_LIMIT) &
+                       (ts_v4d_abs(r[2]) < TS_FIX_LIMIT);
+    const bool ok = okv[0] && okv[1] && okv[2] && okv[3];
     if (!ok) ts_geom_fix_saturate(r);
     for (int k = 0; k < 4; k++) {
         const ts_v4i q = ts_fix4(r[k]);
@@ -304,9 +310,11 @@ TS_INLINE int ts_geom_tri_compute4(const double *P[3][4], ts_tri_soa *o, int j0,
     const ts_v4d zero = {0.0, 0.0, 0.0, 0.0};
     ts_v4i_transpose_store(ts_fix4(nx), ts_fix4(ny), ts_fix4(nz), ts_fix4(zero * inv), f[0].rows[3], f[1].rows[3],
                            f[2].rows[3], f[3].rows[3]);
-    ts_v4d lmax = ts_v4d_select(lab > lac, lab, lac);
-    lmax = ts_v4d_select(lmax > lbc, lmax, lbc);
-    const ts_v4i ok = lmax * lmax + 1.0 < len * TS_FIX_LIMIT;
+    const ts_v4d lim = {TS_FIX_LIMIT, TS_FIX_LIMIT, TS_FIX_LIMIT, TS_FIX_LIMIT};
+    const ts_v4i ok = (ts_v4d_abs(r0x) < lim) & (ts_v4d_abs(r0y) < lim) & (ts_v4d_abs(r0z) < lim) &
+                      (ts_v4d_abs(r0a) < lim) & (ts_v4d_abs(r1x) < lim) & (ts_v4d_abs(r1y) < lim) &
+                      (ts_v4d_abs(r1z) < lim) & (ts_v4d_abs(r1a) < lim) & (ts_v4d_abs(r2x) < lim) &
+                      (ts_v4d_abs(r2y) < lim) & (ts_v4d_abs(r2z) < lim) & (ts_v4d_abs(r2a) < lim);
     return (ok[0] ? 1 : 0) | (ok[1] ? 2 : 0) | (ok[2] ? 4 : 0) | (ok[3] ? 8 : 0);
 }
 

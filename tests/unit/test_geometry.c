@@ -116,7 +116,7 @@ static void gauss_bonnet(void)
 static void kernels_agree(void)
 {
     ts_rng *rng = ts_rng_create(5);
-    int mismatches = 0, obtuse = 0;
+    int mismatches = 0, obtuse = 0, refused = 0;
     for (int trial = 0; trial < 20000; trial++) {
         double pos[4][3][3];
         const double *P[3][4];
@@ -134,14 +134,17 @@ static void kernels_agree(void)
             int64_t af[3];
             const bool ok = ts_geom_tri_compute(pos[l][0], pos[l][1], pos[l][2], false, &g, &f, af);
             obtuse += g.cot[0] < 0 || g.cot[1] < 0 || g.cot[2] < 0;
+            refused += !ok;
             bool same = ok == ((mask >> l) & 1) && g.area == o.area[l] && g.vol == o.vol[l];
             for (int k = 0; k < 3; k++) same = same && g.normal[k] == o.normal[k][l] && g.cot[k] == o.cot[k][l];
             if (ok) same = same && memcmp(&f, &f4[l], sizeof f) == 0;
             mismatches += !same;
         }
     }
-    fprintf(stderr, "  80000 triangles (%d obtuse): %d differ between the kernels\n", obtuse, mismatches);
+    fprintf(stderr, "  80000 triangles (%d obtuse, %d refused as too flat): %d differ between the kernels\n", obtuse,
+            refused, mismatches);
     CHECK(obtuse > 10000);
+    CHECK(refused > 0 && refused < 8000); /* both outcomes occur */
     CHECK(mismatches == 0);
     /* conversions */
     const ts_v4d x = {1.0, -3.0 * 0x1p-40, 0x1p-41 + 0x1p-43, -1000.25};
