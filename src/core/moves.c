@@ -581,56 +581,39 @@ typedef struct flip_backup {
     uint8_t scorner[4][TS_MAX_VALENCE];
 } flip_backup;
 
-static void flip_save(const ts_vesicle *v, const int32_t tri[2], const int32_t quad[4], bool angles_on,
-                      flip_backup *b)
+/* Copy the caches into the backup (save) or back (restore). */
+static inline void xfer(void *cache, void *backup, size_t n, bool save)
 {
-    for (int q = 0; q < 2; q++) {
-        const int32_t t = tri[q];
-        b->tfix[q] = v->tfix[t];
-        memcpy(b->tnormal[q], v->tnormal[t], sizeof b->tnormal[q]);
-        b->tarea[q] = v->tarea[t];
-        b->tvol[q] = v->tvol[t];
-        if (angles_on) {
-            memcpy(b->tafix[q], v->tafix[t], sizeof b->tafix[q]);
-            memcpy(b->tangle[q], v->tangle[t], sizeof b->tangle[q]);
-        }
-    }
-    for (int q = 0; q < 4; q++) {
-        const int32_t u = quad[q];
-        b->vfix[q] = v->vfix[u];
-        b->area[q] = v->area[u];
-        b->curv[q] = v->curv[u];
-        b->gauss[q] = v->gauss[u];
-        memcpy(b->normal[q], v->normal[u], sizeof b->normal[q]);
-        b->ebend[q] = v->ebend[u];
-        memcpy(b->scorner[q], v->scorner[u], sizeof b->scorner[q]);
-    }
+    if (save) memcpy(backup, cache, n);
+    else memcpy(cache, backup, n);
 }
 
-static void flip_load(ts_vesicle *v, const int32_t tri[2], const int32_t quad[4], bool angles_on,
-                      const flip_backup *b)
+static void flip_backup_xfer(ts_vesicle *v, const int32_t tri[2], const int32_t quad[4], bool angles_on, flip_backup *b,
+                             bool save)
 {
+#define XFER(cache, field) xfer((cache), &b->field, sizeof b->field, save)
     for (int q = 0; q < 2; q++) {
         const int32_t t = tri[q];
-        v->tfix[t] = b->tfix[q];
-        memcpy(v->tnormal[t], b->tnormal[q], sizeof b->tnormal[q]);
-        v->tarea[t] = b->tarea[q];
-        v->tvol[t] = b->tvol[q];
+        XFER(&v->tfix[t], tfix[q]);
+        XFER(v->tnormal[t], tnormal[q]);
+        XFER(&v->tarea[t], tarea[q]);
+        XFER(&v->tvol[t], tvol[q]);
         if (angles_on) {
-            memcpy(v->tafix[t], b->tafix[q], sizeof b->tafix[q]);
-            memcpy(v->tangle[t], b->tangle[q], sizeof b->tangle[q]);
+            XFER(v->tafix[t], tafix[q]);
+            XFER(v->tangle[t], tangle[q]);
         }
     }
     for (int q = 0; q < 4; q++) {
         const int32_t u = quad[q];
-        v->vfix[u] = b->vfix[q];
-        v->area[u] = b->area[q];
-        v->curv[u] = b->curv[q];
-        v->gauss[u] = b->gauss[q];
-        memcpy(v->normal[u], b->normal[q], sizeof b->normal[q]);
-        v->ebend[u] = b->ebend[q];
-        memcpy(v->scorner[u], b->scorner[q], sizeof b->scorner[q]);
+        XFER(&v->vfix[u], vfix[q]);
+        XFER(&v->area[u], area[q]);
+        XFER(&v->curv[u], curv[q]);
+        XFER(&v->gauss[u], gauss[q]);
+        XFER(v->normal[u], normal[q]);
+        XFER(&v->ebend[u], ebend[q]);
+        XFER(v->scorner[u], scorner[q]);
     }
+#undef XFER
 }
 
 /* Corner of vertex u in triangle T, or -1. */
@@ -733,7 +716,7 @@ TS_HOT static ts_move_result flip(ts_vesicle *v, int32_t b, ts_rng *rng, double 
     const double stretch_m = v->estretch[lm], stretch_p = v->estretch[lp];
     int32_t told[2][3];
     for (int q = 0; q < 4; q++) save_row(m, quad[q], &rb[q]);
-    flip_save(v, tl, quad, angles_on, &fb);
+    flip_backup_xfer(v, tl, quad, angles_on, &fb, true);
     memcpy(told[0], m->tri[lm], sizeof told[0]);
     memcpy(told[1], m->tri[lp], sizeof told[1]);
     const int32_t *trm = told[0], *trp = told[1];
@@ -798,7 +781,7 @@ restore:
     for (int q = 0; q < 4; q++) load_row(m, quad[q], &rb[q]);
     memcpy(m->tri[lm], told[0], sizeof told[0]);
     memcpy(m->tri[lp], told[1], sizeof told[1]);
-    flip_load(v, tl, quad, angles_on, &fb);
+    flip_backup_xfer(v, tl, quad, angles_on, &fb, false);
     if (ts_scheme_has_edges(v)) flip_edges(v, it, k, quad);
     v->estretch[lm] = stretch_m;
     v->estretch[lp] = stretch_p;
