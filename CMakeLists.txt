@@ -19,9 +19,10 @@ set(TS_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes -Wmissing-
 if(TS_WERROR)
   list(APPEND TS_WARNINGS -Werror)
 endif()
-# The geometry kernels pass 32-byte vectors (GCC vector extensions) by value between always-inline
-# helpers; GCC's note that this ABI differs without AVX concerns calls that never happen.
-if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
+# The geometry kernels pass 32-byte vectors (GCC/Clang vector extensions) by value between
+# always-inline helpers; the compilers' note that this ABI differs without AVX concerns calls that
+# never happen.
+if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
   list(APPEND TS_WARNINGS -Wno-psabi)
 endif()
 # Bit reproducibility, never -ffast-math. -ffp-contract=off: no fused multiply-add, so results do not

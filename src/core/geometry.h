@@ -68,6 +68,13 @@ static inline bool ts_geom_needs_angles(const ts_vesicle *v)
 typedef double ts_v4d __attribute__((vector_size(32)));
 typedef int64_t ts_v4i __attribute__((vector_size(32)));
 
+/* TS_SHUF(a, b, i, j, k, l): lanes i, j, k, l of the concatenation (a, b) (0-3 from a, 4-7 from b). */
+#if defined(__clang__)
+#define TS_SHUF(a, b, i, j, k, l) __builtin_shufflevector((a), (b), i, j, k, l)
+#else
+#define TS_SHUF(a, b, i, j, k, l) __builtin_shuffle((a), (b), (ts_v4i){i, j, k, l})
+#endif
+
 /* (p[0], p[1], p[2], 0) */
 TS_INLINE ts_v4d ts_v4d_load3(const double *p)
 {
@@ -84,10 +91,9 @@ TS_INLINE ts_v4d ts_v4d_abs(ts_v4d x)
  * (x0 + x1) + (x2 + 0) = (x0 + x1) + x2, the order of the scalar dot product. */
 TS_INLINE ts_v4d ts_v4d_dot4(ts_v4d p, ts_v4d q, ts_v4d r, ts_v4d s)
 {
-    const ts_v4i lo = {0, 4, 2, 6}, hi = {1, 5, 3, 7}, first = {0, 1, 4, 5}, second = {2, 3, 6, 7};
-    const ts_v4d pq = __builtin_shuffle(p, q, lo) + __builtin_shuffle(p, q, hi); /* p0+p1, q0+q1, p2+0, q2+0 */
-    const ts_v4d rs = __builtin_shuffle(r, s, lo) + __builtin_shuffle(r, s, hi);
-    return __builtin_shuffle(pq, rs, first) + __builtin_shuffle(pq, rs, second);
+    const ts_v4d pq = TS_SHUF(p, q, 0, 4, 2, 6) + TS_SHUF(p, q, 1, 5, 3, 7); /* p0+p1, q0+q1, p2+0, q2+0 */
+    const ts_v4d rs = TS_SHUF(r, s, 0, 4, 2, 6) + TS_SHUF(r, s, 1, 5, 3, 7);
+    return TS_SHUF(pq, rs, 0, 1, 4, 5) + TS_SHUF(pq, rs, 2, 3, 6, 7);
 }
 
 /* x * 2^40 rounded to the nearest integer, per lane (|x| < 2^11), and back (|q| < 2^51). Adding 1.5 *
@@ -161,9 +167,8 @@ TS_INLINE bool ts_geom_tri_compute(const double *a, const double *b, const doubl
 {
     const ts_v4d A = ts_v4d_load3(a), B = ts_v4d_load3(b), C = ts_v4d_load3(c);
     const ts_v4d ab = B - A, ac = C - A, bc = C - B;
-    const ts_v4i yzx = {1, 2, 0, 3}, zxy = {2, 0, 1, 3};
-    const ts_v4d cr = __builtin_shuffle(ab, yzx) * __builtin_shuffle(ac, zxy) -
-                      __builtin_shuffle(ab, zxy) * __builtin_shuffle(ac, yzx); /* (b - a) x (c - a) */
+    const ts_v4d cr = TS_SHUF(ab, ab, 1, 2, 0, 3) * TS_SHUF(ac, ac, 2, 0, 1, 3) -
+                      TS_SHUF(ab, ab, 2, 0, 1, 3) * TS_SHUF(ac, ac, 1, 2, 0, 3); /* (b - a) x (c - a) */
     /* (b - a) x (c - a) = a x b + b x c + c x a, so a . cr = a . (b x c), six times the volume */
     const ts_v4d d0 = ts_v4d_dot4(cr * cr, A * cr, ab * ac, ab * bc);
     const ts_v4d d1 = ts_v4d_dot4(ac * bc, ab * ab, ac * ac, bc * bc);
@@ -222,31 +227,28 @@ typedef struct ts_tri_soa {
         dot[3][TS_TRI_SOA];
 } ts_tri_soa;
 
-/* Four lanes of 4 x 4 int64 rows, transposed: out[l] = (a[l], b[l], c[l], d[l]). */
-TS_INLINE void ts_v4i_transpose_store(ts_v4i a, ts_v4i b, ts_v4i c, ts_v4i d, int64_t *out0, int64_t *out1,
-                                      int64_t *out2, int64_t *out3)
-{
-    const ts_v4i lo = {0, 4, 2, 6}, hi = {1, 5, 3, 7}, first = {0, 1, 4, 5}, second = {2, 3, 6, 7};
-    const ts_v4i t0 = __builtin_shuffle(a, b, lo), t1 = __builtin_shuffle(a, b, hi);
-    const ts_v4i t2 = __builtin_shuffle(c, d, lo), t3 = __builtin_shuffle(c, d, hi);
-    const ts_v4i r0 = __builtin_shuffle(t0, t2, first), r2 = __builtin_shuffle(t0, t2, second);
-    const ts_v4i r1 = __builtin_shuffle(t1, t3, first), r3 = __builtin_shuffle(t1, t3, second);
-    memcpy(out0, &r0, sizeof r0);
-    memcpy(out1, &r1, sizeof r1);
-    memcpy(out2, &r2, sizeof r2);
-    memcpy(out3, &r3, sizeof r3);
-}
-
 /* In-register 4 x 4 transpose: out[k] = (in[0][k], in[1][k], in[2][k], in[3][k]). */
 TS_INLINE void ts_v4i_transpose(const ts_v4i in[4], ts_v4i out[4])
 {
-    const ts_v4i lo = {0, 4, 2, 6}, hi = {1, 5, 3, 7}, first = {0, 1, 4, 5}, second = {2, 3, 6, 7};
-    const ts_v4i t0 = __builtin_shuffle(in[0], in[1], lo), t1 = __builtin_shuffle(in[0], in[1], hi);
-    const ts_v4i t2 = __builtin_shuffle(in[2], in[3], lo), t3 = __builtin_shuffle(in[2], in[3], hi);
-    out[0] = __builtin_shuffle(t0, t2, first);
-    out[2] = __builtin_shuffle(t0, t2, second);
-    out[1] = __builtin_shuffle(t1, t3, first);
-    out[3] = __builtin_shuffle(t1, t3, second);
+    const ts_v4i t0 = TS_SHUF(in[0], in[1], 0, 4, 2, 6), t1 = TS_SHUF(in[0], in[1], 1, 5, 3, 7);
+    const ts_v4i t2 = TS_SHUF(in[2], in[3], 0, 4, 2, 6), t3 = TS_SHUF(in[2], in[3], 1, 5, 3, 7);
+    out[0] = TS_SHUF(t0, t2, 0, 1, 4, 5);
+    out[2] = TS_SHUF(t0, t2, 2, 3, 6, 7);
+    out[1] = TS_SHUF(t1, t3, 0, 1, 4, 5);
+    out[3] = TS_SHUF(t1, t3, 2, 3, 6, 7);
+}
+
+/* Four lanes of 4 x 4 int64 rows, transposed: out_l = (a[l], b[l], c[l], d[l]). */
+TS_INLINE void ts_v4i_transpose_store(ts_v4i a, ts_v4i b, ts_v4i c, ts_v4i d, int64_t *out0, int64_t *out1,
+                                      int64_t *out2, int64_t *out3)
+{
+    const ts_v4i in[4] = {a, b, c, d};
+    ts_v4i r[4];
+    ts_v4i_transpose(in, r);
+    memcpy(out0, &r[0], sizeof r[0]);
+    memcpy(out1, &r[1], sizeof r[1]);
+    memcpy(out2, &r[2], sizeof r[2]);
+    memcpy(out3, &r[3], sizeof r[3]);
 }
 
 TS_INLINE ts_v4d ts_v4d_select(ts_v4i mask, ts_v4d a, ts_v4d b)

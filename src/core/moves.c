@@ -730,7 +730,8 @@ TS_HOT static ts_move_result flip(ts_vesicle *v, int32_t b, ts_rng *rng, double 
     replace3(m->tri[lm], it, kp); /* (kp, km, k) */
     replace3(m->tri[lp], k, km);  /* (it, km, kp) */
 
-    const bool ok = ts_geom_triangle_inline(v, lm) & ts_geom_triangle_inline(v, lp);
+    const bool ok_m = ts_geom_triangle_inline(v, lm), ok_p = ts_geom_triangle_inline(v, lp);
+    const bool ok = ok_m && ok_p;
     if (ts_scheme_has_edges(v)) flip_edges(v, km, kp, quad);
     double dE = ok ? 0.0 : NAN; /* a degenerate new triangle is rejected as non-finite */
     if (p->scheme == TS_SCHEME_COTAN)
