@@ -5,8 +5,8 @@
 # (nshell 10, 15, 20 x the three curvature schemes), 2 replicas each, for the fixed protocol of
 # docs/scenes.md. Everything runs under nice -n 10, at most JOBS (default 2) processes at once.
 #
-#   validation/scenes.sh           full run (about 40 CPU-minutes: 20 min on 2 free cores, 44 min
-#                                  when the committed CSV was made on a shared machine)
+#   validation/scenes.sh           full run (about 40 CPU-minutes: 20 min on 2 free cores, 29 min
+#                                  when the committed CSV was made with other work on the machine)
 #   validation/scenes.sh --quick   smoke test (REF nshell 10, candidates 5 and 8, 400 sweeps; about
 #                                  20 CPU-seconds); writes under $BUILD/scenes-quick/, docs untouched
 #   validation/scenes.sh --table   only redo the summary and the table from the committed CSV

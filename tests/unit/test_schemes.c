@@ -272,15 +272,15 @@ static void sphere_regular(void)
     }
 }
 
-/* Irregular spheres (MESH_RANDOM: about 26% obtuse triangles, valence 4-10; MESH_THERMAL: about
- * 16%): bounds that do not shrink with nshell, 1.3-1.8 times the measured maxima over nshell 10-30
+/* Irregular spheres (MESH_RANDOM: about 26% obtuse triangles, valence 4-10; MESH_THERMAL: 13-17%):
+ * bounds that do not shrink with nshell, 1.3-2.7 times the measured maxima over nshell 10-30
  * (docs/physics.md). The circumcentric scheme's pointwise curvature has no bound there: a vertex whose
- * dual area comes out near zero or negative (obtuse triangles) gets any value (measured: rms
- * |HR - 1| = 13 at nshell 30, thermal), so only its energy is bounded; the mixed and barycentric
- * areas are positive on every mesh. */
+ * dual area comes out near zero or negative (obtuse triangles) gets any value (the rms |HR - 1| of a
+ * thermal mesh has ranged from 3e-5 to 13 between trajectories), so only its energy is bounded; the
+ * mixed and barycentric areas are positive on every mesh. */
 static const tolerance TOL_IRREGULAR[NSCHEMES] = {
-    {0.012, 0.012, INFINITY, 0, 0}, /* cotangent: measured E 7.5e-3, E(c0) 7.4e-3 */
-    {0.012, 0.012, 0.15, 0, 0},     /* cotangent_mixed: E 6.3e-3, E(c0) 6.6e-3, rms H 0.113 */
+    {0.012, 0.012, INFINITY, 0, 0}, /* cotangent: measured E 7.5e-3, E(c0) 7.3e-3 */
+    {0.012, 0.012, 0.15, 0, 0},     /* cotangent_mixed: E 4.4e-3, E(c0) 5.6e-3, rms H 0.100 */
     {0.03, 0.05, 0.25, 0, 0},       /* julicher: E 1.75e-2, E(c0) 3.3e-2, rms H 0.184 */
 };
 
