@@ -23,7 +23,7 @@ same_outputs() { # dirA dirB
 
 for kind in passive active; do
     if [ $kind = passive ]; then o="number_of_vertices_with_c0=0,F=0"; else o="number_of_vertices_with_c0=30,c0=1,w=1,F=1"; fi
-    opts="nshell=6,mcsweeps=1000,iterations=8,inititer=1,random_seed=5,quiet=true,$o"
+    opts="nshell=6,mcsweeps=3000,iterations=8,inititer=1,random_seed=5,quiet=true,$o"
     "$exe" --tape "$tape" -d "$tmp/ref-$kind" -c "$opts" >/dev/null 2>&1 || fail "reference run ($kind)"
 
     # signals: stop at a random moment with SIGTERM, SIGINT or SIGUSR1, then continue with the same command
