@@ -2,9 +2,11 @@
  * geometry: triangle quantities and the discrete curvature of a vertex star. Reads the vesicle's
  * positions and caches, writes only the caches it is asked to.
  *
- * The inline kernels below are the single definition of every floating-point expression of the
- * cotangent scheme; ts_geom_triangle / ts_geom_vertex and the fast vertex move in moves.c all call
- * them, so a cache computed incrementally has the same bits as one computed by a full refresh. */
+ * The inline kernels below define every floating-point expression of the cotangent scheme;
+ * ts_geom_triangle / ts_geom_vertex and the moves in moves.c call them, so a cache computed
+ * incrementally has the same bits as one computed by a full refresh. The four-lane triangle kernel
+ * (ts_geom_tri_compute4) repeats the one-triangle kernel's operations lane by lane; unit.geometry
+ * checks that both give the same bits. */
 #ifndef TS_CORE_GEOMETRY_H
 #define TS_CORE_GEOMETRY_H
 
