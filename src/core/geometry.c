@@ -40,27 +40,27 @@ void ts_geom_triangle_shape(const ts_vesicle *v, int32_t t, double normal[3], do
 }
 
 /* Cotangent scheme with the circumcentric dual area (REF §3.1): the star sums, exact in fixed point. */
-static void vertex_cotan(ts_vesicle *v, int32_t i)
+void ts_geom_star_sum(const ts_vesicle *v, int32_t i, ts_star_fix *S)
 {
     const ts_mesh *m = &v->m;
-    const int nn = m->nn[i];
-    const int32_t *star = m->star[i];
     const bool angles_on = ts_geom_needs_angles(v);
-    uint8_t *sc = v->scorner[i];
-    ts_star_fix S = {{0}};
-    for (int j = 0; j < nn; j++) {
-        const int32_t t = star[j];
+    memset(S, 0, sizeof *S);
+    for (int j = 0; j < m->nn[i]; j++) {
+        const int32_t t = m->star[i][j];
         const int c = ts_geom_corner_of(m->tri[t], i);
-        sc[j] = (uint8_t)c;
-        for (int l = 0; l < 4; l++) {
-            S.s[l] += v->tfix[t].rows[c][l];
-            S.s[4 + l] += v->tfix[t].rows[3][l];
-        }
-        if (angles_on) S.s[7] += v->tafix[t][c];
+        ts_fix4_add(S->s, v->tfix[t].rows[c]);
+        ts_fix4_add(S->s + 4, v->tfix[t].rows[3]);
+        if (angles_on) S->s[7] += v->tafix[t][c];
     }
-    v->vfix[i] = S;
+}
+
+static void vertex_cotan(ts_vesicle *v, int32_t i)
+{
+    const bool angles_on = ts_geom_needs_angles(v);
+    ts_geom_star_corners(v, i);
+    ts_geom_star_sum(v, i, &v->vfix[i]);
     ts_vtx_geom g;
-    ts_geom_vertex_eval(&S, angles_on, &g);
+    ts_geom_vertex_eval(&v->vfix[i], angles_on, &g);
     ts_geom_vertex_store(v, i, &g, angles_on);
 }
 

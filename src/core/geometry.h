@@ -153,6 +153,17 @@ typedef struct ts_tri_fix {
     int64_t rows[4][4];
 } ts_tri_fix;
 
+/* Corner angles atan2(2 area, corner dot product) of a triangle and their fixed-point values. */
+TS_INLINE void ts_geom_tri_angles(double len, double dab, double dbb, double dcc, double angle[3], int64_t afix[3])
+{
+    const ts_v4d an = {atan2(len, dab), atan2(len, dbb), atan2(len, dcc), 0.0};
+    const ts_v4i aq = ts_fix4(an);
+    for (int k = 0; k < 3; k++) {
+        angle[k] = an[k];
+        afix[k] = aq[k];
+    }
+}
+
 /* Triangle (a, b, c) in this corner order: normal, area, volume, cotangents (angles if asked for), and
  * the fixed-point contributions of its three corners, f->rows[k] for vertex T[k] with (i, a, b) =
  * (T[k], T[k+1], T[k+2]), of its normal, and (with angles) of its corner angles, afix[k]. Returns false
@@ -205,14 +216,7 @@ TS_INLINE bool ts_geom_tri_compute(const double *a, const double *b, const doubl
         const ts_v4i q = ts_fix4(r[k]);
         memcpy(f->rows[k], &q, sizeof q);
     }
-    if (angles) {
-        const ts_v4d an = {atan2(len, dab), atan2(len, dbb), atan2(len, dcc), 0.0};
-        const ts_v4i aq = ts_fix4(an);
-        for (int k = 0; k < 3; k++) {
-            g->angle[k] = an[k];
-            afix[k] = aq[k];
-        }
-    }
+    if (angles) ts_geom_tri_angles(len, dab, dbb, dcc, g->angle, afix);
     return ok;
 }
 
@@ -388,6 +392,16 @@ TS_INLINE bool ts_geom_triangle_inline(ts_vesicle *v, int32_t t)
  * schemes that keep it) of triangle t. Returns false if the triangle is degenerate
  * (ts_geom_tri_compute). */
 bool ts_geom_triangle(ts_vesicle *v, int32_t t);
+
+/* The star corners v->scorner[i] (corner of i in each star triangle), from the topology. */
+static inline void ts_geom_star_corners(ts_vesicle *v, int32_t i)
+{
+    const ts_mesh *m = &v->m;
+    for (int j = 0; j < m->nn[i]; j++) v->scorner[i][j] = (uint8_t)ts_geom_corner_of(m->tri[m->star[i][j]], i);
+}
+
+/* Vertex i's star sums from its star's cached contributions (v->tfix, v->tafix), whatever v->vfix holds. */
+void ts_geom_star_sum(const ts_vesicle *v, int32_t i, ts_star_fix *S);
 
 /* Inward unit normal and corner cotangents of triangle t from the positions, with the bits a cache
  * would hold (diagnostics and tests; the moves do not keep them for the cotangent scheme). */

@@ -220,15 +220,7 @@ TS_HOT static ts_move_result vertex_eval_cotan(ts_vesicle *v, int32_t i, const d
             tstretch[j] = ts_energy_stretching(v, tg.area[j]);
             dS += tstretch[j] - v->estretch[t];
         }
-        if (angles_on) {
-            const ts_v4d an = {atan2(tg.len[j], tg.dot[0][j]), atan2(tg.len[j], tg.dot[1][j]),
-                               atan2(tg.len[j], tg.dot[2][j]), 0.0};
-            const ts_v4i aq = ts_fix4(an);
-            for (int k = 0; k < 3; k++) {
-                tangle[j][k] = an[k];
-                taf[j][k] = aq[k];
-            }
-        }
+        if (angles_on) ts_geom_tri_angles(tg.len[j], tg.dot[0][j], tg.dot[1][j], tg.dot[2][j], tangle[j], taf[j]);
     }
     if (!ok) return reject_degenerate(info);
 
@@ -647,7 +639,7 @@ TS_INLINE void flip_star_sums(ts_vesicle *v, const int32_t tri[2], int32_t old_t
             star_fix_replace(&S, &b->tfix[e], b->tafix[e], corner_or_none(old_tri[e], u), &v->tfix[tri[e]],
                              v->tafix[tri[e]], corner_or_none(m->tri[tri[e]], u), angles_on);
         v->vfix[u] = S;
-        for (int j = 0; j < m->nn[u]; j++) v->scorner[u][j] = (uint8_t)ts_geom_corner_of(m->tri[m->star[u][j]], u);
+        ts_geom_star_corners(v, u);
         ts_vtx_geom g;
         ts_geom_vertex_eval(&S, angles_on, &g);
         ts_geom_vertex_store(v, u, &g, angles_on);

@@ -186,22 +186,12 @@ int ts_vesicle_check_caches(const ts_vesicle *v, const char **why)
     for (int32_t i = 0; i < m->nv; i++)
         for (int j = 0; j < m->nn[i]; j++)
             if (v->scorner[i][j] != ts_geom_corner_of(m->tri[m->star[i][j]], i)) return *why = "scorner is stale", 5;
-    if (v->p.scheme == TS_SCHEME_COTAN) {
-        const bool angles_on = ts_geom_needs_angles(v);
+    if (v->p.scheme == TS_SCHEME_COTAN)
         for (int32_t i = 0; i < m->nv; i++) {
-            ts_star_fix S = {{0}};
-            for (int j = 0; j < m->nn[i]; j++) {
-                const int32_t t = m->star[i][j];
-                const int c = ts_geom_corner_of(m->tri[t], i);
-                for (int l = 0; l < 4; l++) {
-                    S.s[l] += v->tfix[t].rows[c][l];
-                    S.s[4 + l] += v->tfix[t].rows[3][l];
-                }
-                if (angles_on) S.s[7] += v->tafix[t][c];
-            }
+            ts_star_fix S;
+            ts_geom_star_sum(v, i, &S);
             if (memcmp(&S, &v->vfix[i], sizeof S) != 0) return *why = "vfix is not the sum of its star", 9;
         }
-    }
     if (ts_scheme_has_edges(v) && ts_scheme_check_edges(v) != 0) return *why = "tedge differs from a recomputation", 8;
     return 0;
 }
