@@ -1,17 +1,19 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later
- * target: TS_HOT compiles a hot entry point (and what is inlined into it) twice, for AVX2 and for
- * the baseline of the architecture, and lets the loader pick one for the machine it runs on (GCC
- * function multiversioning, target_clones). Both versions perform the same IEEE operations in the
- * same order, with no fused multiply-add (-ffp-contract=off) and no reassociation, so they give the
- * same bits; the AVX2 one only encodes them better (three-operand forms, wider moves). Turned off
- * by -DTS_MULTIVERSION=OFF, which the sanitizer build of .ci/run uses so that the baseline version
+ * target: TS_HOT compiles a hot entry point (and what is inlined into it) three times, for AVX-512
+ * (x86-64-v4), for AVX2 and for the baseline of the architecture, and lets the loader pick one for
+ * the machine it runs on (GCC function multiversioning, target_clones). All versions perform the
+ * same IEEE operations in the same order, with no fused multiply-add (-ffp-contract=off) and no
+ * reassociation, so they give the same bits; the wider ones only encode them better (three-operand
+ * forms, wider moves, and with AVX-512 32 vector registers and mask compares). Valgrind has no
+ * AVX-512, so under it the loader picks the AVX2 version. Turned off by -DTS_MULTIVERSION=OFF, which
+ * the sanitizer build of .ci/run uses so that the baseline version
  * is tested too. */
 #ifndef TS_BASE_TARGET_H
 #define TS_BASE_TARGET_H
 
 #if defined(TS_MULTIVERSION) && defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && \
     defined(__linux__)
-#define TS_HOT __attribute__((target_clones("avx2", "default")))
+#define TS_HOT __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
 #else
 #define TS_HOT
 #endif

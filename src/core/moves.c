@@ -409,7 +409,7 @@ TS_HOT static ts_move_result vertex_move(ts_vesicle *v, int32_t i, const double 
     return r;
 }
 
-ts_move_result ts_move_vertex(ts_vesicle *v, int32_t i, ts_rng *rng, ts_move_info *info)
+TS_HOT ts_move_result ts_move_vertex(ts_vesicle *v, int32_t i, ts_rng *rng, ts_move_info *info)
 {
     /* Proposal (reference §5.1): radius uniform in [0, stepsize], isotropic direction. The direction
      * by Marsaglia's method (Ann. Math. Stat. 43, 645, 1972) instead of the reference's angles: a point

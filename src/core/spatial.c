@@ -8,6 +8,7 @@
  * Why lists (docs/performance.md): the 27-cell walk costs ~20 data-dependent branches per query, most
  * of them mispredicted; a list of the ~8 vertices within r0 + skin is scanned without a branch. */
 #include "spatial.h"
+#include "target.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -169,7 +170,7 @@ void ts_spatial_free(ts_spatial *s)
     memset(s, 0, sizeof *s);
 }
 
-bool ts_spatial_any_within(const ts_spatial *s, const double (*x)[3], const double p[3], int32_t self,
+TS_HOT bool ts_spatial_any_within(const ts_spatial *s, const double (*x)[3], const double p[3], int32_t self,
                            double d2)
 {
     if (self >= 0 && self < s->nv && d2 <= s->r0 * s->r0 && s->list[self][0] >= 0 &&

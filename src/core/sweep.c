@@ -8,8 +8,9 @@
 
 #include "moves.h"
 #include "rng.h"
+#include "target.h"
 
-void ts_sweep(ts_vesicle *v, ts_rng *rng)
+TS_HOT void ts_sweep(ts_vesicle *v, ts_rng *rng)
 {
     const int32_t nv = v->m.nv;
     for (int32_t i = 0; i < nv; i++) ts_move_vertex(v, i, rng, NULL);
