@@ -19,7 +19,7 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 echo "scenario,nshell,N,instructions,instructions_per_vertex_sweep"
 for sc in "$@"; do
-  valgrind --tool=callgrind --toggle-collect=ts_sweep --callgrind-out-file="$tmp/cg.out" \
+  valgrind --tool=callgrind '--toggle-collect=ts_sweep*' --callgrind-out-file="$tmp/cg.out" \
     "$TB" --scenario "$sc" --nshell "$NSHELL" --reps 1 --sweeps 60 --warmup 60 --no-fork >/dev/null 2>&1
   ir=$(sed -n 's/^summary: *//p' "$tmp/cg.out" | head -n 1)
   echo "$sc,$NSHELL,$nv,$ir,$(awk -v i="$ir" -v n="$nv" 'BEGIN { printf "%.2f", i / (120 * n) }')"

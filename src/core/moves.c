@@ -139,20 +139,13 @@ typedef struct vtx_soa {
 } vtx_soa;
 
 /* Slots q0 .. q0 + 3 four lanes at once, with the operations of ts_geom_vertex_eval and
- * ts_energy_bending_of in the same order (so the same bits); only without angles (no Gaussian term).
- * A lane past the last slot (nslot) repeats slot 0, read in place: copying the sums into padding
- * slots would load 64 bytes just stored as two 32-byte halves, which the store buffer cannot
- * forward. */
-TS_INLINE void vertex_eval4(const ts_vesicle *v, const ts_star_fix *S, const int32_t *vid, int q0, int nslot,
-                            vtx_soa *o)
+ * ts_energy_bending_of in the same order (so the same bits); only without angles (no Gaussian term). */
+TS_INLINE void vertex_eval4(const ts_vesicle *v, const ts_star_fix *S, const int32_t *vid, int q0, vtx_soa *o)
 {
     ts_v4i lo[4], hi[4];
-    int32_t id[4];
     for (int l = 0; l < 4; l++) {
-        const int q = q0 + l < nslot ? q0 + l : 0;
-        memcpy(&lo[l], S[q].s, sizeof lo[l]);
-        memcpy(&hi[l], S[q].s + 4, sizeof hi[l]);
-        id[l] = vid[q];
+        memcpy(&lo[l], S[q0 + l].s, sizeof lo[l]);
+        memcpy(&hi[l], S[q0 + l].s + 4, sizeof hi[l]);
     }
     ts_v4i ih[4], in[4];
     ts_v4i_transpose(lo, ih);
@@ -165,8 +158,8 @@ TS_INLINE void vertex_eval4(const ts_vesicle *v, const ts_star_fix *S, const int
     const ts_v4d one = {1.0, 1.0, 1.0, 1.0};
     const ts_v4d curv = ts_v4d_select(nh >= 0.0, one, -one) * hl;
     const ts_v4d ninv = -1.0 / nl;
-    const ts_v4d c0 = {v->c0[id[0]], v->c0[id[1]], v->c0[id[2]], v->c0[id[3]]};
-    const ts_v4d kappa = {v->kappa[id[0]], v->kappa[id[1]], v->kappa[id[2]], v->kappa[id[3]]};
+    const ts_v4d c0 = {v->c0[vid[q0]], v->c0[vid[q0 + 1]], v->c0[vid[q0 + 2]], v->c0[vid[q0 + 3]]};
+    const ts_v4d kappa = {v->kappa[vid[q0]], v->kappa[vid[q0 + 1]], v->kappa[vid[q0 + 2]], v->kappa[vid[q0 + 3]]};
     const ts_v4d d = curv / area - c0;
     ts_v4d_store(o->area + q0, area);
     ts_v4d_store(o->curv + q0, curv);
@@ -264,8 +257,15 @@ TS_HOT static ts_move_result vertex_eval_cotan(ts_vesicle *v, int32_t i, const d
     }
     vtx_soa g;
     if (!angles_on) {
+        /* pad the last batch with copies of slot 0, in the two 32-byte halves it was written in (one
+         * 64-byte load of them could not be forwarded from the store buffer) */
+        for (int q = nn + 1; q % 4; q++) {
+            memcpy(S[q].s, S[0].s, 4 * sizeof(int64_t));
+            memcpy(S[q].s + 4, S[0].s + 4, 4 * sizeof(int64_t));
+            vid[q] = i;
+        }
         int q = 0;
-        do vertex_eval4(v, S, vid, q, nn + 1, &g); /* slot 0 always: the compiler sees g written */
+        do vertex_eval4(v, S, vid, q, &g); /* slot 0 always: the compiler sees g written */
         while ((q += 4) <= nn);
     } else {
         int q = 0;
@@ -640,14 +640,17 @@ TS_INLINE void flip_star_sums(ts_vesicle *v, const int32_t tri[2], int32_t old_t
     const ts_mesh *m = &v->m;
     for (int q = 0; q < 4; q++) {
         const int32_t u = quad[q];
-        ts_star_fix *S = &v->vfix[u]; /* in place: a local copy would be stored back as one 64-byte
-                                         load of two 32-byte stores, which the store buffer cannot forward */
+        ts_star_fix S = v->vfix[u];
         for (int e = 0; e < 2; e++)
-            star_fix_replace(S, &b->tfix[e], b->tafix[e], corner_or_none(old_tri[e], u), &v->tfix[tri[e]],
+            star_fix_replace(&S, &b->tfix[e], b->tafix[e], corner_or_none(old_tri[e], u), &v->tfix[tri[e]],
                              v->tafix[tri[e]], corner_or_none(m->tri[tri[e]], u), angles_on);
+        /* stored back in the two 32-byte halves it was written in: one 64-byte load of them could not
+         * be forwarded from the store buffer */
+        memcpy(v->vfix[u].s, S.s, 4 * sizeof(int64_t));
+        memcpy(v->vfix[u].s + 4, S.s + 4, 4 * sizeof(int64_t));
         ts_geom_star_corners(v, u);
         ts_vtx_geom g;
-        ts_geom_vertex_eval(S, angles_on, &g);
+        ts_geom_vertex_eval(&S, angles_on, &g);
         ts_geom_vertex_store(v, u, &g, angles_on);
     }
 }
