@@ -13,7 +13,7 @@ option(TS_WERROR "Treat compiler warnings as errors" OFF)
 option(TS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(TS_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
 option(TS_BUILD_BENCHMARKS "Build the benchmark program bench/ts_bench" OFF)
-option(TS_MULTIVERSION "Compile the move kernels for AVX2 too, chosen at load time (same results)" ON)
+option(TS_MULTIVERSION "Compile the move kernels for AVX-512 and AVX2 too, chosen at load time (same results)" ON)
 
 set(TS_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes -Wmissing-prototypes)
 if(TS_WERROR)

@@ -14,12 +14,13 @@ BUILD=${BUILD:-build-bench}
 
 . bench/setup.sh
 
+rev=$(git describe --always --dirty --tags 2>/dev/null || echo unknown) # before machine.txt is rewritten
 {
     echo "machine: $machine"
     echo "uname: $(uname -srm)"
     echo "cpu: $model ($cores online)"
     echo "compiler: $(${CC:-cc} --version 2>/dev/null | head -n 1)"
-    echo "revision: $(git describe --always --dirty --tags 2>/dev/null || echo unknown)"
+    echo "revision: $rev"
     echo "date: $(date -u +%Y-%m-%dT%H:%M:%SZ)"
     echo "command: $BUILD/bench/ts_bench $*"
 } >"$out/machine.txt"
