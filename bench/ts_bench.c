@@ -4,8 +4,9 @@
  * Each case (scenario x nshell) starts from the bipyramid with a fixed seed, runs warm-up sweeps, then
  * `reps` timed repetitions of `sweeps` sweeps each on the same trajectory, and prints one CSV row:
  * sweeps/s (median, min, max over the repetitions), ns per vertex per sweep (from the median), vertex
- * and flip acceptance and rejection fractions by cause over all timed sweeps, peak RSS, compiler, flags
- * and git revision. By default every case runs in a forked child so that peak_rss_kb is the case's own.
+ * and flip acceptance and rejection fractions by cause over all timed sweeps, peak RSS, compiler, flags,
+ * git revision and the version of the move kernels that ran (target.h). By default every case runs in
+ * a forked child so that peak_rss_kb is the case's own.
  * This is a measurement, not a test: nothing here asserts a time. */
 #define _POSIX_C_SOURCE 200809L
 
@@ -23,6 +24,7 @@
 #include "params.h"
 #include "rng.h"
 #include "sweep.h"
+#include "target.h"
 #include "ts_version.h"
 #include "vesicle.h"
 
@@ -219,7 +221,7 @@ static void print_header(FILE *out)
                  "ns_per_vertex_sweep,vertex_acceptance,flip_acceptance");
     for (int r = 1; r < TS_REJ_COUNT; r++) fprintf(out, ",vertex_rej_%s", result_names[r]);
     for (int r = 1; r < TS_REJ_COUNT; r++) fprintf(out, ",flip_rej_%s", result_names[r]);
-    fprintf(out, ",peak_rss_kb,clock,compiler,flags,git_revision\n");
+    fprintf(out, ",peak_rss_kb,clock,compiler,flags,git_revision,kernels\n");
 }
 
 /* Run one case and print its row. Returns 0 on success. */
@@ -270,8 +272,8 @@ static int run_case(const options *o, const scenario *sc, int nshell, FILE *out)
             (double)c->flip_result[TS_MOVE_ACCEPTED] * fa);
     for (int r = 1; r < TS_REJ_COUNT; r++) fprintf(out, ",%.5f", (double)c->vertex_result[r] * va);
     for (int r = 1; r < TS_REJ_COUNT; r++) fprintf(out, ",%.5f", (double)c->flip_result[r] * fa);
-    fprintf(out, ",%ld,%s,\"%s\",\"%s %s\",%s\n", ru.ru_maxrss, bench_clock == CLOCK_MONOTONIC ? "wall" : "cpu",
-            COMPILER, TS_BENCH_BUILD_TYPE, TS_BENCH_FLAGS, TS_GIT_REVISION);
+    fprintf(out, ",%ld,%s,\"%s\",\"%s %s\",%s,%s\n", ru.ru_maxrss, bench_clock == CLOCK_MONOTONIC ? "wall" : "cpu",
+            COMPILER, TS_BENCH_BUILD_TYPE, TS_BENCH_FLAGS, TS_GIT_REVISION, ts_target_kernels());
     fflush(out);
     ts_vesicle_free(&v);
     ts_rng_destroy(rng);

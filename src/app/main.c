@@ -24,6 +24,7 @@
 #include "stats.h"
 #include "sweep.h"
 #include "tape.h"
+#include "target.h"
 #include "ts_version.h"
 #include "vesicle.h"
 #include "vtu.h"
@@ -392,7 +393,7 @@ static int run(const ts_cli *cli, ts_tape *tape)
 
     if (!quiet) {
         stamp(stdout);
-        printf("trisurf %s (%s)\n", TS_VERSION, TS_GIT_REVISION);
+        printf("trisurf %s (%s), move kernels %s\n", TS_VERSION, TS_GIT_REVISION, ts_target_kernels());
         stamp(stdout);
         if (continuing)
             printf("continuing the run in %s at iteration %ld, sweep %ld\n", cli->dir, meta.next_iteration,
@@ -551,7 +552,7 @@ int main(int argc, char **argv)
         return TS_EXIT_OK;
     }
     if (cli.version) {
-        printf("trisurf %s (%s)\n", TS_VERSION, TS_GIT_REVISION);
+        printf("trisurf %s (%s)\nmove kernels: %s\n", TS_VERSION, TS_GIT_REVISION, ts_target_kernels());
         return TS_EXIT_OK;
     }
     ts_tape tape;

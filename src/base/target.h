@@ -13,10 +13,28 @@
 
 #if defined(TS_MULTIVERSION) && defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && \
     defined(__linux__)
+#define TS_HOT_CLONES 1
 #define TS_HOT __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
 #else
+#define TS_HOT_CLONES 0
 #define TS_HOT
 #endif
+
+/* The version of the TS_HOT kernels that runs on this machine, by the tests of the clones' resolvers
+ * in their order: "x86-64-v4" (AVX-512), "avx2" or "baseline"; "no-clones" if the build has none
+ * (the kernels are then compiled for the build's own target flags). For reports (trisurf --version,
+ * ts_bench); every version gives the same results. */
+static inline const char *ts_target_kernels(void)
+{
+#if TS_HOT_CLONES
+    __builtin_cpu_init();
+    if (__builtin_cpu_supports("x86-64-v4")) return "x86-64-v4";
+    if (__builtin_cpu_supports("avx2")) return "avx2";
+    return "baseline";
+#else
+    return "no-clones";
+#endif
+}
 
 /* TS_INLINE: a kernel that must be inlined into each hot caller (and so into each of its versions),
  * whatever GCC's size heuristics say. */

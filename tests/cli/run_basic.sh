@@ -55,4 +55,5 @@ grep -q 'does-not-exist' "$tmp/err" || fail "missing tape message does not name 
 [ $rc -eq 2 ] || fail "unknown option: exit $rc, expected 2"
 "$exe" --help | grep -q 'Exit codes' || fail "--help lacks the exit codes"
 "$exe" --version | grep -q '^trisurf ' || fail "--version"
+"$exe" --version | grep -qE '^move kernels: (x86-64-v4|avx2|baseline|no-clones)$' || fail "--version lacks the move kernels"
 echo "ok"
