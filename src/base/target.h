@@ -1,20 +1,27 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later
  * target: TS_HOT compiles a hot entry point (and what is inlined into it) three times, for AVX-512
  * (x86-64-v4), for AVX2 and for the baseline of the architecture, and lets the loader pick one for
- * the machine it runs on (GCC function multiversioning, target_clones). All versions perform the
- * same IEEE operations in the same order, with no fused multiply-add (-ffp-contract=off) and no
- * reassociation, so they give the same bits; the wider ones only encode them better (three-operand
- * forms, wider moves, and with AVX-512 32 vector registers and mask compares). Valgrind has no
- * AVX-512, so under it the loader picks the AVX2 version. Turned off by -DTS_MULTIVERSION=OFF, which
- * the sanitizer build of .ci/run uses so that the baseline version
- * is tested too. */
+ * the machine it runs on (GCC function multiversioning, target_clones; GCC before 12, which lacks
+ * the x86-64-v4 level, gets the AVX2 and baseline versions only). All versions perform the same IEEE
+ * operations in the same order, with no fused multiply-add (-ffp-contract=off) and no reassociation,
+ * so they give the same bits; the wider ones only encode them better (three-operand forms, wider
+ * moves, and with AVX-512 32 vector registers and mask compares). Valgrind has no AVX-512, so under
+ * it the loader picks the AVX2 version. Turned off by -DTS_MULTIVERSION=OFF: .ci/run builds that way
+ * with sanitizers (the baseline version) and with -mavx2 (the AVX2 code), so that every version runs
+ * the golden hash on a machine whose default build picks AVX-512. */
 #ifndef TS_BASE_TARGET_H
 #define TS_BASE_TARGET_H
 
 #if defined(TS_MULTIVERSION) && defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && \
     defined(__linux__)
 #define TS_HOT_CLONES 1
+#if __GNUC__ >= 12
+#define TS_HOT_V4 1
 #define TS_HOT __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
+#else
+#define TS_HOT_V4 0
+#define TS_HOT __attribute__((target_clones("avx2", "default")))
+#endif
 #else
 #define TS_HOT_CLONES 0
 #define TS_HOT
@@ -28,7 +35,9 @@ static inline const char *ts_target_kernels(void)
 {
 #if TS_HOT_CLONES
     __builtin_cpu_init();
+#if TS_HOT_V4
     if (__builtin_cpu_supports("x86-64-v4")) return "x86-64-v4";
+#endif
     if (__builtin_cpu_supports("avx2")) return "avx2";
     return "baseline";
 #else
