@@ -2,9 +2,10 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # Compare ts_bench binaries on a noisy machine by running them alternately (docs/performance.md):
 #   bench/alternate.sh NSHELL SCENARIO ROUNDS BINARY...
-# Each round runs every binary once (ts_bench --reps 3 --no-fork). Prints one line per binary with
-# the best repetition of all rounds (sweeps/s) and the median of each round, in round order, so that
-# paired rounds can be compared.
+# Each round runs every binary once (ts_bench --reps 3 --no-fork; $ARGS replaces "--reps 3", e.g.
+# ARGS="--reps 1 --sweeps 300 --warmup 50" for short rounds). Prints one line per binary with the best
+# repetition of all rounds (sweeps/s) and the median of each round, in round order, so that paired
+# rounds can be compared.
 set -eu
 [ $# -ge 4 ] || { echo "usage: bench/alternate.sh NSHELL SCENARIO ROUNDS BINARY..." >&2; exit 2; }
 n=$1 sc=$2 rounds=$3
@@ -13,7 +14,7 @@ r=0
 while [ "$r" -lt "$rounds" ]; do
   r=$((r + 1))
   for b in "$@"; do
-    printf '%s %s\n' "$b" "$("$b" --scenario "$sc" --nshell "$n" --reps 3 --no-fork | tail -n 1 | cut -d, -f6,8)"
+    printf '%s %s\n' "$b" "$("$b" --scenario "$sc" --nshell "$n" ${ARGS:---reps 3} --no-fork | tail -n 1 | cut -d, -f6,8)"
   done
 done | awk '{ split($2, a, ","); if (!($1 in best) || a[2] > best[$1]) best[$1] = a[2]; med[$1] = med[$1] " " a[1] }
             END { for (k in best) printf "%s best %s medians%s\n", k, best[k], med[k] }'
