@@ -48,20 +48,20 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CONFUSE REQUIRED IMPORTED_TARGET libconfuse)
 find_library(MATH_LIBRARY m)
 
-# Version header from git describe.
+# Version header from git describe, written at configure time and refreshed at every build
+# (cmake/version.cmake), so that outputs never carry an older revision than the code that wrote them.
 find_package(Git QUIET)
-set(TS_GIT_REVISION "unknown")
-if(GIT_FOUND AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/.git")
-  execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --dirty --tags
-                  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
-                  OUTPUT_VARIABLE TS_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-endif()
-configure_file(src/base/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/ts_version.h @ONLY)
+set(TS_VERSION_ARGS -DSRC=${CMAKE_CURRENT_SOURCE_DIR} -DDST=${CMAKE_CURRENT_BINARY_DIR}/generated/ts_version.h
+    -DPROJECT_VERSION=${PROJECT_VERSION} -DGIT_EXECUTABLE=${GIT_EXECUTABLE})
+execute_process(COMMAND ${CMAKE_COMMAND} ${TS_VERSION_ARGS} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/version.cmake)
+add_custom_target(ts_version COMMAND ${CMAKE_COMMAND} ${TS_VERSION_ARGS} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/version.cmake
+                  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/generated/ts_version.h VERBATIM)
 
 # base: the RNG wrapper (sole GSL rng user) and small utilities.
 add_library(ts_base STATIC src/base/rng.c)
 target_include_directories(ts_base PUBLIC src/base ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(ts_base PUBLIC GSL::gsl)
+add_dependencies(ts_base ts_version)
 
 # core: physics. Its include path holds only src/base and src/core; it links GSL and libm only.
 file(GLOB TS_CORE_SOURCES CONFIGURE_DEPENDS src/core/*.c)
