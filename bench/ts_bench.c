@@ -195,6 +195,7 @@ typedef struct options {
     bool fork_cases;
     bool header;
     const char *csv;
+    int flip_ahead;       /* -1: as ts_vesicle_refresh sets it (by size); 0 or 1: forced */
 } options;
 
 /* The clock of the timed loops: by default the CPU time of this thread, so that a shared machine
@@ -221,7 +222,15 @@ static void print_header(FILE *out)
                  "ns_per_vertex_sweep,vertex_acceptance,flip_acceptance");
     for (int r = 1; r < TS_REJ_COUNT; r++) fprintf(out, ",vertex_rej_%s", result_names[r]);
     for (int r = 1; r < TS_REJ_COUNT; r++) fprintf(out, ",flip_rej_%s", result_names[r]);
-    fprintf(out, ",peak_rss_kb,clock,compiler,flags,git_revision,kernels\n");
+    fprintf(out, ",peak_rss_kb,clock,compiler,flags,git_revision,kernels,flip_ahead\n");
+}
+
+/* ts_center through ts_vesicle_refresh, then the --flip-ahead choice. */
+static int center(const options *o, ts_vesicle *v)
+{
+    if (ts_center(v) != 0) return 1;
+    if (o->flip_ahead >= 0) v->flip_ahead = o->flip_ahead;
+    return 0;
 }
 
 /* Run one case and print its row. Returns 0 on success. */
@@ -245,9 +254,9 @@ static int run_case(const options *o, const scenario *sc, int nshell, FILE *out)
         ts_rng_destroy(rng);
         return 1;
     }
-    if (ts_center(&v) != 0) return 1;
+    if (center(o, &v) != 0) return 1;
     for (long s = 0; s < warmup; s++) ts_sweep(&v, rng);
-    if (ts_center(&v) != 0) return 1;
+    if (center(o, &v) != 0) return 1;
     memset(&v.count, 0, sizeof v.count);
     double rate[MAX_REPS];
     for (int r = 0; r < reps; r++) {
@@ -256,7 +265,7 @@ static int run_case(const options *o, const scenario *sc, int nshell, FILE *out)
         double t1 = now_s();
         rate[r] = (double)sweeps / (t1 - t0);
         /* between repetitions, as the run loop does between outer iterations (not timed) */
-        if (ts_center(&v) != 0) return 1;
+        if (center(o, &v) != 0) return 1;
     }
     double sorted[MAX_REPS];
     memcpy(sorted, rate, sizeof(double) * (size_t)reps);
@@ -272,8 +281,8 @@ static int run_case(const options *o, const scenario *sc, int nshell, FILE *out)
             (double)c->flip_result[TS_MOVE_ACCEPTED] * fa);
     for (int r = 1; r < TS_REJ_COUNT; r++) fprintf(out, ",%.5f", (double)c->vertex_result[r] * va);
     for (int r = 1; r < TS_REJ_COUNT; r++) fprintf(out, ",%.5f", (double)c->flip_result[r] * fa);
-    fprintf(out, ",%ld,%s,\"%s\",\"%s %s\",%s,%s\n", ru.ru_maxrss, bench_clock == CLOCK_MONOTONIC ? "wall" : "cpu",
-            COMPILER, TS_BENCH_BUILD_TYPE, TS_BENCH_FLAGS, TS_GIT_REVISION, ts_target_kernels());
+    fprintf(out, ",%ld,%s,\"%s\",\"%s %s\",%s,%s,%d\n", ru.ru_maxrss, bench_clock == CLOCK_MONOTONIC ? "wall" : "cpu",
+            COMPILER, TS_BENCH_BUILD_TYPE, TS_BENCH_FLAGS, TS_GIT_REVISION, ts_target_kernels(), v.flip_ahead ? 1 : 0);
     fflush(out);
     ts_vesicle_free(&v);
     ts_rng_destroy(rng);
@@ -318,13 +327,15 @@ static void usage(FILE *f)
             "  --no-fork         run all cases in this process (peak_rss_kb is then cumulative)\n"
             "  --no-header       do not print the CSV header\n"
             "  --wall            time with the wall clock (default: this thread's CPU time)\n"
-            "  --csv FILE        append rows to FILE instead of standard output\n",
-            MAX_REPS);
+            "  --csv FILE        append rows to FILE instead of standard output\n"
+            "  --flip-ahead M    on, off or auto (default): the flips' prefetching look-ahead, which the\n"
+            "                    core turns on from %d vertices (column flip_ahead)\n",
+            MAX_REPS, TS_FLIP_AHEAD_MIN_NV);
 }
 
 int main(int argc, char **argv)
 {
-    options o = {NULL, 0, 5, 0, -1, 1, false, true, true, NULL};
+    options o = {NULL, 0, 5, 0, -1, 1, false, true, true, NULL, -1};
     for (int a = 1; a < argc; a++) {
         const char *k = argv[a];
         const char *val = a + 1 < argc ? argv[a + 1] : NULL;
@@ -342,6 +353,8 @@ int main(int argc, char **argv)
         else if (val && !strcmp(k, "--warmup")) o.warmup = atol(val), a++;
         else if (val && !strcmp(k, "--seed")) o.seed = strtoull(val, NULL, 10), a++;
         else if (val && !strcmp(k, "--csv")) o.csv = val, a++;
+        else if (val && !strcmp(k, "--flip-ahead") && (!strcmp(val, "on") || !strcmp(val, "off") || !strcmp(val, "auto")))
+            o.flip_ahead = !strcmp(val, "on") ? 1 : !strcmp(val, "off") ? 0 : -1, a++;
         else {
             fprintf(stderr, "ts_bench: unknown or incomplete option '%s'\n", k);
             usage(stderr);

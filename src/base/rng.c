@@ -31,23 +31,15 @@ void ts_rng_destroy(ts_rng *r)
     free(r);
 }
 
-/* y is the top bit of word a and the low 31 bits of word b; the new word is m ^ (y >> 1), xored
- * with the twist constant when y is odd. */
-static inline unsigned long twist(unsigned long a, unsigned long b, unsigned long m)
-{
-    unsigned long y = (a & 0x80000000ul) | (b & 0x7ffffffful);
-    return m ^ (y >> 1) ^ (-(y & 1ul) & 0x9908b0dful); /* branch-free, so the loops vectorise */
-}
-
 /* The loops read words at fixed distances ahead (and, in the second, 227 words behind), so GCC
  * vectorises them; the AVX2 clone does four words at a time. */
 TS_HOT void ts_rng_refill(ts_mt_state *s)
 {
     unsigned long *mt = s->mt;
     int k = 0;
-    for (; k < TS_MT_N - TS_MT_M; k++) mt[k] = twist(mt[k], mt[k + 1], mt[k + TS_MT_M]);
-    for (; k < TS_MT_N - 1; k++) mt[k] = twist(mt[k], mt[k + 1], mt[k + TS_MT_M - TS_MT_N]);
-    mt[TS_MT_N - 1] = twist(mt[TS_MT_N - 1], mt[0], mt[TS_MT_M - 1]);
+    for (; k < TS_MT_N - TS_MT_M; k++) mt[k] = ts_mt_twist(mt[k], mt[k + 1], mt[k + TS_MT_M]);
+    for (; k < TS_MT_N - 1; k++) mt[k] = ts_mt_twist(mt[k], mt[k + 1], mt[k + TS_MT_M - TS_MT_N]);
+    mt[TS_MT_N - 1] = ts_mt_twist(mt[TS_MT_N - 1], mt[0], mt[TS_MT_M - 1]);
     s->mti = 0;
 }
 

@@ -34,17 +34,50 @@ void ts_rng_destroy(ts_rng *r);
 /* Regenerate the 624 words (called when all have been used). */
 void ts_rng_refill(ts_mt_state *s);
 
-/* The next 32-bit word. */
-static inline uint32_t ts_rng_word(ts_rng *r)
+/* MT19937's tempering of a state word into an output word. */
+static inline uint32_t ts_mt_temper(unsigned long w)
 {
-    ts_mt_state *s = r->s;
-    if (s->mti >= TS_MT_N) ts_rng_refill(s);
-    uint32_t k = (uint32_t)s->mt[s->mti++];
+    uint32_t k = (uint32_t)w;
     k ^= k >> 11;
     k ^= (k << 7) & 0x9d2c5680u;
     k ^= (k << 15) & 0xefc60000u;
     k ^= k >> 18;
     return k;
+}
+
+/* MT19937's recurrence: y is the top bit of word a and the low 31 bits of word b; the new word is
+ * m ^ (y >> 1), xored with the twist constant when y is odd (branch-free, so loops of it vectorise). */
+static inline unsigned long ts_mt_twist(unsigned long a, unsigned long b, unsigned long m)
+{
+    unsigned long y = (a & 0x80000000ul) | (b & 0x7ffffffful);
+    return m ^ (y >> 1) ^ (-(y & 1ul) & 0x9908b0dful);
+}
+
+/* The next 32-bit word. */
+static inline uint32_t ts_rng_word(ts_rng *r)
+{
+    ts_mt_state *s = r->s;
+    if (s->mti >= TS_MT_N) ts_rng_refill(s);
+    return ts_mt_temper(s->mt[s->mti++]);
+}
+
+/* The word that the d-th next call of ts_rng_word will return (d = 0: the next one), without drawing
+ * anything: from the state while it lies in the current block of 624 words, and from the recurrence
+ * for the first TS_MT_N - TS_MT_M words of the next block. Returns 0 and leaves *w alone when d lies
+ * farther (at most 227 words past the end of the block). A look-ahead for prefetching (moves.c):
+ * nothing depends on it. */
+static inline int ts_rng_peek(const ts_rng *r, int d, uint32_t *w)
+{
+    const ts_mt_state *s = r->s;
+    int p = s->mti + d;
+    if (p < TS_MT_N) {
+        *w = ts_mt_temper(s->mt[p]);
+        return 1;
+    }
+    p -= TS_MT_N;
+    if (p >= TS_MT_N - TS_MT_M) return 0;
+    *w = ts_mt_temper(ts_mt_twist(s->mt[p], s->mt[p + 1], s->mt[p + TS_MT_M]));
+    return 1;
 }
 
 /* Uniform in [0, 1): word / 2^32, as gsl_rng_uniform. */

@@ -440,35 +440,59 @@ ts_move_result ts_move_vertex_by(ts_vesicle *v, int32_t i, const double dx[3], d
 
 /* ---- bond flip ---------------------------------------------------------------------------------- */
 
-/* Remove ring[v][pos]; the two star triangles on either side of it are replaced by merged. */
-static void ring_remove(ts_mesh *m, int32_t v, int pos, int32_t merged)
+/* Remove ring[u][pos]; the two star triangles on either side of it are replaced by merged. The star
+ * corners (v->scorner) move with the star; the entry of merged is left for flip_star_corners. */
+static void ring_remove(ts_vesicle *v, int32_t u, int pos, int32_t merged)
 {
-    int n = m->nn[v];
-    int32_t *r = m->ring[v], *s = m->star[v];
+    ts_mesh *m = &v->m;
+    int n = m->nn[u];
+    int32_t *r = m->ring[u], *s = m->star[u];
+    uint8_t *c = v->scorner[u];
     if (pos > 0) {
         memmove(r + pos, r + pos + 1, sizeof(int32_t) * (size_t)(n - 1 - pos));
         s[pos - 1] = merged;
         memmove(s + pos, s + pos + 1, sizeof(int32_t) * (size_t)(n - 1 - pos));
+        memmove(c + pos, c + pos + 1, (size_t)(n - 1 - pos));
     } else {
         memmove(r, r + 1, sizeof(int32_t) * (size_t)(n - 1));
         memmove(s, s + 1, sizeof(int32_t) * (size_t)(n - 1));
+        memmove(c, c + 1, (size_t)(n - 1));
         s[n - 2] = merged;
     }
-    m->nn[v] = n - 1;
+    m->nn[u] = n - 1;
 }
 
-/* Insert u into the ring of v after position a; star[a] becomes t1 (between ring[a] and u) and t2
- * is inserted after it (between u and the old ring[a+1]). */
-static void ring_insert(ts_mesh *m, int32_t v, int a, int32_t u, int32_t t1, int32_t t2)
+/* Insert w into the ring of u after position a; star[a] becomes t1 (between ring[a] and w) and t2
+ * is inserted after it (between w and the old ring[a+1]). The star corners move with the star; those
+ * of t1 and t2 are left for flip_star_corners. */
+static void ring_insert(ts_vesicle *v, int32_t u, int a, int32_t w, int32_t t1, int32_t t2)
 {
-    int n = m->nn[v];
-    int32_t *r = m->ring[v], *s = m->star[v];
+    ts_mesh *m = &v->m;
+    int n = m->nn[u];
+    int32_t *r = m->ring[u], *s = m->star[u];
+    uint8_t *c = v->scorner[u];
     memmove(r + a + 2, r + a + 1, sizeof(int32_t) * (size_t)(n - 1 - a));
-    r[a + 1] = u;
+    r[a + 1] = w;
     s[a] = t1;
     memmove(s + a + 2, s + a + 1, sizeof(int32_t) * (size_t)(n - 1 - a));
+    memmove(c + a + 2, c + a + 1, (size_t)(n - 1 - a));
     s[a + 1] = t2;
-    m->nn[v] = n + 1;
+    m->nn[u] = n + 1;
+}
+
+/* The star corners of u after a flip whose two triangles are lm and lp: the other entries moved with
+ * the star (ring_remove, ring_insert) and keep their values; these two are computed. The result is
+ * ts_geom_star_corners's without reading every star triangle's corners (scattered lines). */
+static inline void flip_star_corners(ts_vesicle *v, int32_t u, int32_t lm, int32_t lp)
+{
+    const ts_mesh *m = &v->m;
+    const int32_t *s = m->star[u];
+    const uint8_t cm = (uint8_t)ts_geom_corner_of(m->tri[lm], u), cp = (uint8_t)ts_geom_corner_of(m->tri[lp], u);
+    uint8_t *c = v->scorner[u];
+    for (int j = 0; j < m->nn[u]; j++) {
+        if (s[j] == lm) c[j] = cm;
+        else if (s[j] == lp) c[j] = cp;
+    }
 }
 
 static inline void replace3(int32_t *T, int32_t from, int32_t to)
@@ -648,7 +672,7 @@ TS_INLINE void flip_star_sums(ts_vesicle *v, const int32_t tri[2], int32_t old_t
          * be forwarded from the store buffer */
         memcpy(v->vfix[u].s, S.s, 4 * sizeof(int64_t));
         memcpy(v->vfix[u].s + 4, S.s + 4, 4 * sizeof(int64_t));
-        ts_geom_star_corners(v, u);
+        flip_star_corners(v, u, tri[0], tri[1]);
         ts_vtx_geom g;
         ts_geom_vertex_eval(&S, angles_on, &g);
         ts_geom_vertex_store(v, u, &g, angles_on);
@@ -724,10 +748,10 @@ TS_HOT static ts_move_result flip(ts_vesicle *v, int32_t b, ts_rng *rng, double 
     const double ebind_old = v->ebind[b];
 
     /* topology update (reference §6.3), keeping stars aligned with rings */
-    ring_remove(m, it, j, lp);
-    ring_remove(m, k, ts_mesh_ring_index(m, k, it), lm);
-    ring_insert(m, km, ts_mesh_ring_index(m, km, k), kp, lm, lp);
-    ring_insert(m, kp, ts_mesh_ring_index(m, kp, it), km, lp, lm);
+    ring_remove(v, it, j, lp);
+    ring_remove(v, k, ts_mesh_ring_index(m, k, it), lm);
+    ring_insert(v, km, ts_mesh_ring_index(m, km, k), kp, lm, lp);
+    ring_insert(v, kp, ts_mesh_ring_index(m, kp, it), km, lp, lm);
     replace3(m->tri[lm], it, kp); /* (kp, km, k) */
     replace3(m->tri[lp], k, km);  /* (it, km, kp) */
 
@@ -800,4 +824,116 @@ ts_move_result ts_move_flip(ts_vesicle *v, int32_t b, ts_rng *rng, ts_move_info 
 ts_move_result ts_move_flip_u(ts_vesicle *v, int32_t b, double u, ts_move_info *info)
 {
     return flip(v, b, NULL, u, info);
+}
+
+/* ---- the sweep's flip attempts, with look-ahead prefetching ------------------------------------- */
+
+/* At N = 50002 the state (50 MB) is larger than the caches, and the ~4% of flip attempts that pass the
+ * cached tests each read some eighty lines scattered over it: the four vertices' rows, the two
+ * triangles' rows, and the triangles of the four stars. In program order these are chains of
+ * dependent misses (bond -> quad -> rings and stars -> triangles), and a flip took 3-4x as long as
+ * with its data in cache. The bond an attempt draws is a function of the next random word, which
+ * ts_rng_peek reads without drawing it, so the attempts AHEAD_DRAW ahead are known (up to a word
+ * taken by a Metropolis draw in between, which only makes the guess one attempt early). Three stages,
+ * each on the lines the previous one brought in: the quad of a bond that passes the cached tests; its
+ * four vertices' rows; the two triangles and the stars' triangles. Prefetches change nothing but
+ * timing: same draws, same bits (tests/unit/test_moves.c). The queue costs a few nanoseconds per
+ * attempt, more than it saves while the state fits the caches, so ts_vesicle_refresh turns it on only
+ * from TS_FLIP_AHEAD_MIN_NV vertices (docs/performance.md, round 5). */
+enum { AHEAD_QUEUE = 64, AHEAD_DRAW = 24, AHEAD_VERTICES = 12, AHEAD_TRIANGLES = 4 };
+
+typedef struct flip_ahead {
+    int32_t bond[AHEAD_QUEUE], due[AHEAD_QUEUE]; /* due: the attempt expected to draw the bond */
+    uint32_t head, mid, tail; /* [mid, tail): quad requested; [head, mid): vertex rows requested */
+} flip_ahead;
+
+/* The lines of an object of n bytes (n <= 64) at p: one or two. */
+static inline void prefetch_span(const void *p, size_t n)
+{
+    TS_PREFETCH(p);
+    TS_PREFETCH((const char *)p + n - 1);
+}
+#define PREFETCH_SPAN(p, n) prefetch_span((p), (n))
+
+static inline void ahead_vertex(const ts_vesicle *v, int32_t w)
+{
+    const ts_mesh *m = &v->m;
+    PREFETCH_SPAN(m->x[w], sizeof m->x[w]);
+    TS_PREFETCH(&m->nn[w]);
+    PREFETCH_SPAN(m->ring[w], sizeof m->ring[w]);
+    PREFETCH_SPAN(m->star[w], sizeof m->star[w]);
+    PREFETCH_SPAN(&v->vfix[w], sizeof v->vfix[w]);
+    PREFETCH_SPAN(v->scorner[w], sizeof v->scorner[w]);
+    PREFETCH_SPAN(v->normal[w], sizeof v->normal[w]);
+    TS_PREFETCH(&v->area[w]);
+    TS_PREFETCH(&v->curv[w]);
+    TS_PREFETCH(&v->gauss[w]);
+    TS_PREFETCH(&v->ebend[w]);
+    TS_PREFETCH(&v->kappa[w]);
+    TS_PREFETCH(&v->c0[w]);
+    TS_PREFETCH(&v->type[w]);
+}
+
+static inline void ahead_triangle(const ts_vesicle *v, int32_t t)
+{
+    const char *f = (const char *)&v->tfix[t];
+    TS_PREFETCH(f);
+    TS_PREFETCH(f + 64);
+    TS_PREFETCH(f + sizeof v->tfix[t] - 1);
+    PREFETCH_SPAN(v->m.tri[t], sizeof v->m.tri[t]);
+    PREFETCH_SPAN(v->tbond[t], sizeof v->tbond[t]);
+    PREFETCH_SPAN(v->tnormal[t], sizeof v->tnormal[t]);
+    TS_PREFETCH(&v->tarea[t]);
+    TS_PREFETCH(&v->tvol[t]);
+    TS_PREFETCH(&v->estretch[t]);
+}
+
+/* The stages for attempt q (see above); inv: 1 / the divisor of ts_rng_uniform_int for nb bonds. */
+static inline void ahead_step(const ts_vesicle *v, const ts_rng *rng, double inv, int32_t q, flip_ahead *a)
+{
+    const ts_mesh *m = &v->m;
+    uint32_t w;
+    if (a->tail - a->head < AHEAD_QUEUE && ts_rng_peek(rng, AHEAD_DRAW, &w)) {
+        /* the draw's quotient, up to rounding in the last place (a guess may be one off; harmless) */
+        const uint32_t b = (uint32_t)((double)w * inv);
+        if (b < (uint32_t)m->nb && !(v->bflip[b] & (TS_FLIP_VALENCE | TS_FLIP_FAR))) {
+            TS_PREFETCH(v->bquad[b]);
+            a->bond[a->tail % AHEAD_QUEUE] = (int32_t)b;
+            a->due[a->tail % AHEAD_QUEUE] = q + AHEAD_DRAW;
+            a->tail++;
+        }
+    }
+    while (a->mid != a->tail && a->due[a->mid % AHEAD_QUEUE] <= q + AHEAD_VERTICES) {
+        const int32_t *quad = v->bquad[a->bond[a->mid++ % AHEAD_QUEUE]];
+        for (int u = 0; u < 4; u++)
+            if (quad[u] >= 0) ahead_vertex(v, quad[u]);
+    }
+    while (a->head != a->mid && a->due[a->head % AHEAD_QUEUE] <= q + AHEAD_TRIANGLES) {
+        const int32_t b = a->bond[a->head++ % AHEAD_QUEUE];
+        const int32_t *quad = v->bquad[b];
+        if (quad[0] < 0 || quad[1] < 0 || quad[2] < 0 || quad[3] < 0) continue;
+        const int32_t it = quad[0];
+        const int j = ts_mesh_ring_index(m, it, quad[1]);
+        if (j < 0) continue;
+        const int n = m->nn[it];
+        ahead_triangle(v, m->star[it][j > 0 ? j - 1 : n - 1]);
+        ahead_triangle(v, m->star[it][j]);
+        TS_PREFETCH(&v->ebind[b]);
+        TS_PREFETCH(m->bond[b]);
+    }
+}
+
+TS_HOT void ts_move_flips(ts_vesicle *v, int32_t attempts, ts_rng *rng)
+{
+    const uint32_t nb = (uint32_t)v->m.nb;
+    if (!v->flip_ahead) {
+        for (int32_t q = 0; q < attempts; q++) ts_move_flip_sweep(v, (int32_t)ts_rng_uniform_int(rng, nb), rng);
+        return;
+    }
+    flip_ahead a = {.head = 0, .mid = 0, .tail = 0};
+    const double inv = 1.0 / (double)(0xffffffffu / nb);
+    for (int32_t q = 0; q < attempts; q++) {
+        ahead_step(v, rng, inv, q, &a);
+        ts_move_flip_sweep(v, (int32_t)ts_rng_uniform_int(rng, nb), rng);
+    }
 }

@@ -26,6 +26,11 @@ ts_move_result ts_move_flip(ts_vesicle *v, int32_t b, ts_rng *rng, ts_move_info 
 /* The same with the uniform u for Metropolis given (as ts_move_vertex_by). */
 ts_move_result ts_move_flip_u(ts_vesicle *v, int32_t b, double u, ts_move_info *info);
 
+/* The sweep's flip attempts: `attempts` times a bond drawn uniformly from rng (ts_rng_uniform_int) and
+ * ts_move_flip_sweep on it. With v->flip_ahead, it also prefetches the data of the attempts ahead
+ * (moves.c); the draws and results are the same either way. */
+void ts_move_flips(ts_vesicle *v, int32_t attempts, ts_rng *rng);
+
 /* The outcome of a flip of b decided by the cached cheap tests alone (v->bflip: valence, then the new
  * bond's length): TS_REJ_VALENCE, TS_REJ_BOND_LENGTH, or TS_MOVE_ACCEPTED if the attempt goes on. */
 static inline ts_move_result ts_move_flip_cached(const ts_vesicle *v, int32_t b)

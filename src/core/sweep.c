@@ -14,8 +14,7 @@ TS_HOT void ts_sweep(ts_vesicle *v, ts_rng *rng)
 {
     const int32_t nv = v->m.nv;
     for (int32_t i = 0; i < nv; i++) ts_move_vertex(v, i, rng, NULL);
-    const uint32_t nb = (uint32_t)v->m.nb;
-    for (int32_t q = 0; q < 3 * nv; q++) ts_move_flip_sweep(v, (int32_t)ts_rng_uniform_int(rng, nb), rng);
+    ts_move_flips(v, 3 * nv, rng);
 }
 
 void ts_center_of_mass(const ts_vesicle *v, double cm[3])

@@ -29,7 +29,9 @@ static uint64_t state_hash(const ts_vesicle *v)
     return h;
 }
 
-static uint64_t run(uint64_t seed, int sweeps, double f)
+/* The state hash after the sweeps. ahead: -1 leaves v->flip_ahead as ts_vesicle_create set it, 0 or 1
+ * forces the flips' look-ahead; more (if not NULL): the hash also of the counters and the generator. */
+static uint64_t run_ahead(uint64_t seed, int sweeps, double f, int ahead, uint64_t *more)
 {
     ts_params p;
     ts_params_defaults(&p);
@@ -42,12 +44,17 @@ static uint64_t run(uint64_t seed, int sweeps, double f)
     ts_rng *rng = ts_rng_create(seed);
     ts_vesicle v;
     if (ts_vesicle_create(&v, &p, rng) != 0) return 0;
+    CHECK(v.flip_ahead == (v.m.nv >= TS_FLIP_AHEAD_MIN_NV));
+    if (ahead >= 0) v.flip_ahead = ahead;
     for (int s = 0; s < sweeps; s++) ts_sweep(&v, rng);
     uint64_t h = state_hash(&v);
+    if (more) *more = fnv(fnv(h, &v.count, sizeof v.count), ts_rng_state(rng), ts_rng_state_size(rng));
     ts_vesicle_free(&v);
     ts_rng_destroy(rng);
     return h;
 }
+
+static uint64_t run(uint64_t seed, int sweeps, double f) { return run_ahead(seed, sweeps, f, -1, NULL); }
 
 static void golden_hash(void)
 {
@@ -64,4 +71,22 @@ static void same_seed_same_bits(void)
     CHECK(run(7, 0, 1.0) != run(8, 0, 1.0)); /* placement depends on the seed (FIX D1) */
 }
 
-TEST_MAIN("determinism", golden_hash, same_seed_same_bits)
+/* The flips' look-ahead (prefetches, moves.c) is off at this size; forced on, it must change nothing:
+ * same states, counters and generator state after the sweeps. */
+static void look_ahead_changes_nothing(void)
+{
+    const struct {
+        uint64_t seed;
+        int sweeps;
+        double f;
+    } cases[] = {{42, 50, 0.0}, {42, 50, 1.0}, {9, 30, 1.0}};
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        uint64_t on = 0, off = 1;
+        const uint64_t h_on = run_ahead(cases[c].seed, cases[c].sweeps, cases[c].f, 1, &on);
+        const uint64_t h_off = run_ahead(cases[c].seed, cases[c].sweeps, cases[c].f, 0, &off);
+        CHECK_MSG(h_on == h_off && on == off, "case %zu: the look-ahead changed the run", c);
+    }
+    CHECK(run_ahead(42, 50, 0.0, 1, NULL) == 0xf3cf38184f2acbcbull);
+}
+
+TEST_MAIN("determinism", golden_hash, same_seed_same_bits, look_ahead_changes_nothing)

@@ -51,4 +51,35 @@ static void state_round_trip(void)
     ts_rng_destroy(b);
 }
 
-TEST_MAIN("rng", same_numbers_as_gsl, state_round_trip)
+/* ts_rng_peek(d) is the word the d-th next draw returns, inside the block and across a refill (the
+ * generator starts with an exhausted block, so the first peeks are all from the recurrence), and it
+ * declines exactly beyond the 227 words of the next block it can compute. */
+static void peek_is_the_future(void)
+{
+    ts_rng *r = ts_rng_create(3), *t = ts_rng_create(3);
+    CHECK(r && t);
+    if (!r || !t) return;
+    long bad = 0, declined = 0, wrongly_declined = 0;
+    for (int k = 0; k < 3000; k++) { /* about five blocks, every offset of mti */
+        const int d = (k * 7) % 480;
+        uint32_t w = 0;
+        const int room = TS_MT_N - r->s->mti + (TS_MT_N - TS_MT_M);
+        if (ts_rng_peek(r, d, &w)) {
+            CHECK(ts_rng_set_state(t, ts_rng_state(r), ts_rng_state_size(r)) == 0);
+            for (int j = 0; j < d; j++) ts_rng_word(t);
+            bad += ts_rng_word(t) != w;
+            wrongly_declined += d >= room; /* counted as an error below: it answered beyond its range */
+        } else {
+            declined++;
+            wrongly_declined += d < room;
+        }
+        ts_rng_word(r);
+    }
+    CHECK_MSG(bad == 0, "%ld peeked words differ from the draws", bad);
+    CHECK_MSG(wrongly_declined == 0, "%ld peeks answered or declined against their range", wrongly_declined);
+    CHECK(declined > 0);
+    ts_rng_destroy(r);
+    ts_rng_destroy(t);
+}
+
+TEST_MAIN("rng", same_numbers_as_gsl, state_round_trip, peek_is_the_future)
