@@ -195,7 +195,7 @@ typedef struct options {
     bool fork_cases;
     bool header;
     const char *csv;
-    int flip_ahead;       /* -1: as ts_vesicle_refresh sets it (by size); 0 or 1: forced */
+    int look_ahead;       /* -1: as ts_vesicle_refresh sets it (by size); 0 or 1: forced */
 } options;
 
 /* The clock of the timed loops: by default the CPU time of this thread, so that a shared machine
@@ -222,14 +222,14 @@ static void print_header(FILE *out)
                  "ns_per_vertex_sweep,vertex_acceptance,flip_acceptance");
     for (int r = 1; r < TS_REJ_COUNT; r++) fprintf(out, ",vertex_rej_%s", result_names[r]);
     for (int r = 1; r < TS_REJ_COUNT; r++) fprintf(out, ",flip_rej_%s", result_names[r]);
-    fprintf(out, ",peak_rss_kb,clock,compiler,flags,git_revision,kernels,flip_ahead\n");
+    fprintf(out, ",peak_rss_kb,clock,compiler,flags,git_revision,kernels,look_ahead\n");
 }
 
-/* ts_center through ts_vesicle_refresh, then the --flip-ahead choice. */
+/* ts_center through ts_vesicle_refresh, then the --look-ahead choice. */
 static int center(const options *o, ts_vesicle *v)
 {
     if (ts_center(v) != 0) return 1;
-    if (o->flip_ahead >= 0) v->flip_ahead = o->flip_ahead;
+    if (o->look_ahead >= 0) v->look_ahead = o->look_ahead;
     return 0;
 }
 
@@ -282,7 +282,7 @@ static int run_case(const options *o, const scenario *sc, int nshell, FILE *out)
     for (int r = 1; r < TS_REJ_COUNT; r++) fprintf(out, ",%.5f", (double)c->vertex_result[r] * va);
     for (int r = 1; r < TS_REJ_COUNT; r++) fprintf(out, ",%.5f", (double)c->flip_result[r] * fa);
     fprintf(out, ",%ld,%s,\"%s\",\"%s %s\",%s,%s,%d\n", ru.ru_maxrss, bench_clock == CLOCK_MONOTONIC ? "wall" : "cpu",
-            COMPILER, TS_BENCH_BUILD_TYPE, TS_BENCH_FLAGS, TS_GIT_REVISION, ts_target_kernels(), v.flip_ahead ? 1 : 0);
+            COMPILER, TS_BENCH_BUILD_TYPE, TS_BENCH_FLAGS, TS_GIT_REVISION, ts_target_kernels(), v.look_ahead ? 1 : 0);
     fflush(out);
     ts_vesicle_free(&v);
     ts_rng_destroy(rng);
@@ -328,9 +328,9 @@ static void usage(FILE *f)
             "  --no-header       do not print the CSV header\n"
             "  --wall            time with the wall clock (default: this thread's CPU time)\n"
             "  --csv FILE        append rows to FILE instead of standard output\n"
-            "  --flip-ahead M    on, off or auto (default): the flips' prefetching look-ahead, which the\n"
-            "                    core turns on from %d vertices (column flip_ahead)\n",
-            MAX_REPS, TS_FLIP_AHEAD_MIN_NV);
+            "  --look-ahead M    on, off or auto (default): the flips' prefetching look-ahead, which the\n"
+            "                    core turns on from %d vertices (column look_ahead)\n",
+            MAX_REPS, TS_LOOK_AHEAD_MIN_NV);
 }
 
 int main(int argc, char **argv)
@@ -353,8 +353,8 @@ int main(int argc, char **argv)
         else if (val && !strcmp(k, "--warmup")) o.warmup = atol(val), a++;
         else if (val && !strcmp(k, "--seed")) o.seed = strtoull(val, NULL, 10), a++;
         else if (val && !strcmp(k, "--csv")) o.csv = val, a++;
-        else if (val && !strcmp(k, "--flip-ahead") && (!strcmp(val, "on") || !strcmp(val, "off") || !strcmp(val, "auto")))
-            o.flip_ahead = !strcmp(val, "on") ? 1 : !strcmp(val, "off") ? 0 : -1, a++;
+        else if (val && !strcmp(k, "--look-ahead") && (!strcmp(val, "on") || !strcmp(val, "off") || !strcmp(val, "auto")))
+            o.look_ahead = !strcmp(val, "on") ? 1 : !strcmp(val, "off") ? 0 : -1, a++;
         else {
             fprintf(stderr, "ts_bench: unknown or incomplete option '%s'\n", k);
             usage(stderr);

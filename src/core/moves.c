@@ -839,13 +839,13 @@ ts_move_result ts_move_flip_u(ts_vesicle *v, int32_t b, double u, ts_move_info *
  * four vertices' rows; the two triangles and the stars' triangles. Prefetches change nothing but
  * timing: same draws, same bits (tests/unit/test_moves.c). The queue costs a few nanoseconds per
  * attempt, more than it saves while the state fits the caches, so ts_vesicle_refresh turns it on only
- * from TS_FLIP_AHEAD_MIN_NV vertices (docs/performance.md, round 5). */
+ * from TS_LOOK_AHEAD_MIN_NV vertices (docs/performance.md, round 5). */
 enum { AHEAD_QUEUE = 64, AHEAD_DRAW = 24, AHEAD_VERTICES = 12, AHEAD_TRIANGLES = 4 };
 
-typedef struct flip_ahead {
+typedef struct look_ahead {
     int32_t bond[AHEAD_QUEUE], due[AHEAD_QUEUE]; /* due: the attempt expected to draw the bond */
     uint32_t head, mid, tail; /* [mid, tail): quad requested; [head, mid): vertex rows requested */
-} flip_ahead;
+} look_ahead;
 
 /* The lines of an object of n bytes (n <= 64) at p: one or two. */
 static inline void prefetch_span(const void *p, size_t n)
@@ -889,7 +889,7 @@ static inline void ahead_triangle(const ts_vesicle *v, int32_t t)
 }
 
 /* The stages for attempt q (see above); inv: 1 / the divisor of ts_rng_uniform_int for nb bonds. */
-static inline void ahead_step(const ts_vesicle *v, const ts_rng *rng, double inv, int32_t q, flip_ahead *a)
+static inline void ahead_step(const ts_vesicle *v, const ts_rng *rng, double inv, int32_t q, look_ahead *a)
 {
     const ts_mesh *m = &v->m;
     uint32_t w;
@@ -926,14 +926,54 @@ static inline void ahead_step(const ts_vesicle *v, const ts_rng *rng, double inv
 TS_HOT void ts_move_flips(ts_vesicle *v, int32_t attempts, ts_rng *rng)
 {
     const uint32_t nb = (uint32_t)v->m.nb;
-    if (!v->flip_ahead) {
+    if (!v->look_ahead) {
         for (int32_t q = 0; q < attempts; q++) ts_move_flip_sweep(v, (int32_t)ts_rng_uniform_int(rng, nb), rng);
         return;
     }
-    flip_ahead a = {.head = 0, .mid = 0, .tail = 0};
+    look_ahead a = {.head = 0, .mid = 0, .tail = 0};
     const double inv = 1.0 / (double)(0xffffffffu / nb);
     for (int32_t q = 0; q < attempts; q++) {
         ahead_step(v, rng, inv, q, &a);
         ts_move_flip_sweep(v, (int32_t)ts_rng_uniform_int(rng, nb), rng);
+    }
+}
+
+/* ---- the sweep's vertex moves, with look-ahead prefetching -------------------------------------- */
+
+/* The vertex sweep walks the vertices in index order, but a move reads its star triangles' rows and
+ * its ring's sums, positions and energies, which lie in other layers of the bipyramid's numbering:
+ * some sixty streams, more than the hardware prefetchers follow. With v->look_ahead the sweep asks
+ * for those lines VERTEX_AHEAD vertices ahead (0.80-0.88x the vertex phase's time at N = 50002; at
+ * N = 502, 1.04x, hence the threshold). */
+enum { VERTEX_AHEAD = 6 };
+
+static inline void ahead_vertex_move(const ts_vesicle *v, int32_t i)
+{
+    const ts_mesh *m = &v->m;
+    const int n = m->nn[i];
+    for (int j = 0; j < n; j++) {
+        const int32_t t = m->star[i][j], k = m->ring[i][j];
+        const char *f = (const char *)&v->tfix[t]; /* 128 bytes on a 64-byte boundary */
+        TS_PREFETCH(f);
+        TS_PREFETCH(f + 64);
+        TS_PREFETCH(m->tri[t]);
+        TS_PREFETCH(&v->tvol[t]);
+        TS_PREFETCH(&v->tarea[t]);
+        TS_PREFETCH(&v->vfix[k]); /* 64 bytes on a 64-byte boundary */
+        TS_PREFETCH(m->x[k]);
+        TS_PREFETCH(&v->ebend[k]);
+    }
+}
+
+TS_HOT void ts_move_vertices(ts_vesicle *v, ts_rng *rng)
+{
+    const int32_t nv = v->m.nv;
+    if (!v->look_ahead) {
+        for (int32_t i = 0; i < nv; i++) ts_move_vertex(v, i, rng, NULL);
+        return;
+    }
+    for (int32_t i = 0; i < nv; i++) {
+        if (i + VERTEX_AHEAD < nv) ahead_vertex_move(v, i + VERTEX_AHEAD);
+        ts_move_vertex(v, i, rng, NULL);
     }
 }

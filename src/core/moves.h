@@ -26,8 +26,12 @@ ts_move_result ts_move_flip(ts_vesicle *v, int32_t b, ts_rng *rng, ts_move_info 
 /* The same with the uniform u for Metropolis given (as ts_move_vertex_by). */
 ts_move_result ts_move_flip_u(ts_vesicle *v, int32_t b, double u, ts_move_info *info);
 
+/* The sweep's vertex moves: ts_move_vertex on every vertex in index order. With v->look_ahead, it
+ * also prefetches the data of the moves ahead (moves.c); the results are the same either way. */
+void ts_move_vertices(ts_vesicle *v, ts_rng *rng);
+
 /* The sweep's flip attempts: `attempts` times a bond drawn uniformly from rng (ts_rng_uniform_int) and
- * ts_move_flip_sweep on it. With v->flip_ahead, it also prefetches the data of the attempts ahead
+ * ts_move_flip_sweep on it. With v->look_ahead, it also prefetches the data of the attempts ahead
  * (moves.c); the draws and results are the same either way. */
 void ts_move_flips(ts_vesicle *v, int32_t attempts, ts_rng *rng);
 

@@ -12,9 +12,8 @@
 
 TS_HOT void ts_sweep(ts_vesicle *v, ts_rng *rng)
 {
-    const int32_t nv = v->m.nv;
-    for (int32_t i = 0; i < nv; i++) ts_move_vertex(v, i, rng, NULL);
-    ts_move_flips(v, 3 * nv, rng);
+    ts_move_vertices(v, rng);
+    ts_move_flips(v, 3 * v->m.nv, rng);
 }
 
 void ts_center_of_mass(const ts_vesicle *v, double cm[3])

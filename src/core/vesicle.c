@@ -199,7 +199,7 @@ int ts_vesicle_check_caches(const ts_vesicle *v, const char **why)
 int ts_vesicle_refresh(ts_vesicle *v)
 {
     if (build_edge_caches(v) != 0) return -1;
-    v->flip_ahead = v->m.nv >= TS_FLIP_AHEAD_MIN_NV;
+    v->look_ahead = v->m.nv >= TS_LOOK_AHEAD_MIN_NV;
     ts_energy_full(v, NULL);
     v->fz_total = 0.0;
     for (int32_t i = 0; i < v->m.nv; i++)

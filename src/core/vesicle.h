@@ -94,16 +94,17 @@ typedef struct ts_vesicle {
 
     ts_counters count;
     ts_spatial grid;
-    bool flip_ahead;       /* the sweep's flips prefetch the data of the attempts ahead (moves.c); set by
-                            * ts_vesicle_refresh from the size, TS_FLIP_AHEAD_MIN_NV; no effect on results */
+    bool look_ahead;       /* the sweep's vertex moves and flips prefetch the data of the moves ahead
+                            * (moves.c); set by ts_vesicle_refresh from the size, TS_LOOK_AHEAD_MIN_NV;
+                            * no effect on results */
     bool reference_moves;  /* tests: run the reference vertex move (back up, recompute in place, restore)
                             * instead of the fast path; both give the same bits (moves.c) */
     ts_force_ws *fws;      /* Vicsek search scratch, owned; written through const ts_vesicle * (force.c) */
 } ts_vesicle;
 
-/* From this many vertices the state outgrows the caches and ts_vesicle_refresh sets v->flip_ahead
+/* From this many vertices the state outgrows the caches and ts_vesicle_refresh sets v->look_ahead
  * (docs/performance.md, round 5: below it the look-ahead costs more than it saves). */
-#define TS_FLIP_AHEAD_MIN_NV 20000
+#define TS_LOOK_AHEAD_MIN_NV 20000
 
 /* Create a vesicle from parameters: bipyramid mesh, CMC placement with the run's RNG (species counts
  * from p), all caches computed. Returns 0 on success, -1 on allocation failure, -2 on bad parameters. */

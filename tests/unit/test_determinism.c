@@ -29,7 +29,7 @@ static uint64_t state_hash(const ts_vesicle *v)
     return h;
 }
 
-/* The state hash after the sweeps. ahead: -1 leaves v->flip_ahead as ts_vesicle_create set it, 0 or 1
+/* The state hash after the sweeps. ahead: -1 leaves v->look_ahead as ts_vesicle_create set it, 0 or 1
  * forces the flips' look-ahead; more (if not NULL): the hash also of the counters and the generator. */
 static uint64_t run_ahead(uint64_t seed, int sweeps, double f, int ahead, uint64_t *more)
 {
@@ -44,8 +44,8 @@ static uint64_t run_ahead(uint64_t seed, int sweeps, double f, int ahead, uint64
     ts_rng *rng = ts_rng_create(seed);
     ts_vesicle v;
     if (ts_vesicle_create(&v, &p, rng) != 0) return 0;
-    CHECK(v.flip_ahead == (v.m.nv >= TS_FLIP_AHEAD_MIN_NV));
-    if (ahead >= 0) v.flip_ahead = ahead;
+    CHECK(v.look_ahead == (v.m.nv >= TS_LOOK_AHEAD_MIN_NV));
+    if (ahead >= 0) v.look_ahead = ahead;
     for (int s = 0; s < sweeps; s++) ts_sweep(&v, rng);
     uint64_t h = state_hash(&v);
     if (more) *more = fnv(fnv(h, &v.count, sizeof v.count), ts_rng_state(rng), ts_rng_state_size(rng));
