@@ -840,12 +840,13 @@ ts_move_result ts_move_flip_u(ts_vesicle *v, int32_t b, double u, ts_move_info *
  * timing: same draws, same bits (tests/unit/test_moves.c). The queue costs a few nanoseconds per
  * attempt, more than it saves while the state fits the caches, so ts_vesicle_refresh turns it on only
  * from TS_LOOK_AHEAD_MIN_NV vertices (docs/performance.md, round 5). */
-enum { AHEAD_QUEUE = 64, AHEAD_DRAW = 24, AHEAD_VERTICES = 12, AHEAD_TRIANGLES = 4 };
+enum { AHEAD_RING = 64, AHEAD_BOND = 40, AHEAD_TEST = 28, AHEAD_VERTICES = 16, AHEAD_TRIANGLES = 6 };
 
-typedef struct look_ahead {
-    int32_t bond[AHEAD_QUEUE], due[AHEAD_QUEUE]; /* due: the attempt expected to draw the bond */
-    uint32_t head, mid, tail; /* [mid, tail): quad requested; [head, mid): vertex rows requested */
-} look_ahead;
+/* The bonds that the attempts q + 1 .. q + AHEAD_BOND will draw (as far as known), by attempt modulo
+ * AHEAD_RING. */
+typedef struct flip_ring {
+    int32_t bond[AHEAD_RING];
+} flip_ring;
 
 /* The lines of an object of n bytes (n <= 64) at p: one or two. */
 static inline void prefetch_span(const void *p, size_t n)
@@ -888,38 +889,50 @@ static inline void ahead_triangle(const ts_vesicle *v, int32_t t)
     TS_PREFETCH(&v->estretch[t]);
 }
 
-/* The stages for attempt q (see above); inv: 1 / the divisor of ts_rng_uniform_int for nb bonds. */
-static inline void ahead_step(const ts_vesicle *v, const ts_rng *rng, double inv, int32_t q, look_ahead *a)
+/* The guess of the bond that attempt q + d draws: the quotient of ts_rng_uniform_int from the peeked
+ * word, up to rounding in the last place (one off at worst; harmless), or -1. */
+static inline int32_t ahead_bond(const ts_vesicle *v, const ts_rng *rng, double inv, int d)
+{
+    uint32_t w;
+    if (!ts_rng_peek(rng, d, &w)) return -1;
+    const uint32_t b = (uint32_t)((double)w * inv);
+    return b < (uint32_t)v->m.nb ? (int32_t)b : -1;
+}
+
+/* True if bond b's attempt will go past the cached tests (as far as they stand now). */
+static inline bool ahead_passes(const ts_vesicle *v, int32_t b)
+{
+    return b >= 0 && !(v->bflip[b] & (TS_FLIP_VALENCE | TS_FLIP_FAR));
+}
+
+/* The stages before attempt q (see above). Each stage reads only lines an earlier one requested:
+ * the bond's cached tests (AHEAD_BOND), its quad (AHEAD_TEST), its vertices' rows (AHEAD_VERTICES). */
+TS_INLINE void ahead_step(const ts_vesicle *v, const ts_rng *rng, double inv, int32_t q, flip_ring *a)
 {
     const ts_mesh *m = &v->m;
-    uint32_t w;
-    if (a->tail - a->head < AHEAD_QUEUE && ts_rng_peek(rng, AHEAD_DRAW, &w)) {
-        /* the draw's quotient, up to rounding in the last place (a guess may be one off; harmless) */
-        const uint32_t b = (uint32_t)((double)w * inv);
-        if (b < (uint32_t)m->nb && !(v->bflip[b] & (TS_FLIP_VALENCE | TS_FLIP_FAR))) {
-            TS_PREFETCH(v->bquad[b]);
-            a->bond[a->tail % AHEAD_QUEUE] = (int32_t)b;
-            a->due[a->tail % AHEAD_QUEUE] = q + AHEAD_DRAW;
-            a->tail++;
-        }
-    }
-    while (a->mid != a->tail && a->due[a->mid % AHEAD_QUEUE] <= q + AHEAD_VERTICES) {
-        const int32_t *quad = v->bquad[a->bond[a->mid++ % AHEAD_QUEUE]];
+    const int32_t nb0 = ahead_bond(v, rng, inv, AHEAD_BOND);
+    a->bond[(q + AHEAD_BOND) % AHEAD_RING] = nb0;
+    if (nb0 >= 0) TS_PREFETCH(&v->bflip[nb0]);
+    const int32_t b1 = a->bond[(q + AHEAD_TEST) % AHEAD_RING];
+    if (ahead_passes(v, b1)) TS_PREFETCH(v->bquad[b1]);
+    const int32_t b2 = a->bond[(q + AHEAD_VERTICES) % AHEAD_RING];
+    if (ahead_passes(v, b2)) {
+        const int32_t *quad = v->bquad[b2];
         for (int u = 0; u < 4; u++)
             if (quad[u] >= 0) ahead_vertex(v, quad[u]);
     }
-    while (a->head != a->mid && a->due[a->head % AHEAD_QUEUE] <= q + AHEAD_TRIANGLES) {
-        const int32_t b = a->bond[a->head++ % AHEAD_QUEUE];
-        const int32_t *quad = v->bquad[b];
-        if (quad[0] < 0 || quad[1] < 0 || quad[2] < 0 || quad[3] < 0) continue;
+    const int32_t b3 = a->bond[(q + AHEAD_TRIANGLES) % AHEAD_RING];
+    if (ahead_passes(v, b3)) {
+        const int32_t *quad = v->bquad[b3];
+        if (quad[0] < 0 || quad[1] < 0 || quad[2] < 0 || quad[3] < 0) return;
         const int32_t it = quad[0];
         const int j = ts_mesh_ring_index(m, it, quad[1]);
-        if (j < 0) continue;
+        if (j < 0) return;
         const int n = m->nn[it];
         ahead_triangle(v, m->star[it][j > 0 ? j - 1 : n - 1]);
         ahead_triangle(v, m->star[it][j]);
-        TS_PREFETCH(&v->ebind[b]);
-        TS_PREFETCH(m->bond[b]);
+        TS_PREFETCH(&v->ebind[b3]);
+        TS_PREFETCH(m->bond[b3]);
     }
 }
 
@@ -930,8 +943,9 @@ TS_HOT void ts_move_flips(ts_vesicle *v, int32_t attempts, ts_rng *rng)
         for (int32_t q = 0; q < attempts; q++) ts_move_flip_sweep(v, (int32_t)ts_rng_uniform_int(rng, nb), rng);
         return;
     }
-    look_ahead a = {.head = 0, .mid = 0, .tail = 0};
     const double inv = 1.0 / (double)(0xffffffffu / nb);
+    flip_ring a;
+    for (int d = 0; d < AHEAD_BOND; d++) a.bond[d] = ahead_bond(v, rng, inv, d);
     for (int32_t q = 0; q < attempts; q++) {
         ahead_step(v, rng, inv, q, &a);
         ts_move_flip_sweep(v, (int32_t)ts_rng_uniform_int(rng, nb), rng);
@@ -947,7 +961,18 @@ TS_HOT void ts_move_flips(ts_vesicle *v, int32_t attempts, ts_rng *rng)
  * N = 502, 1.04x, hence the threshold). */
 enum { VERTEX_AHEAD = 6 };
 
-static inline void ahead_vertex_move(const ts_vesicle *v, int32_t i)
+/* Vertex i's own rows, which ahead_vertex_move reads VERTEX_AHEAD vertices later: in index order, but
+ * the hardware brought them only as far as the L2. */
+TS_INLINE void ahead_vertex_rows(const ts_vesicle *v, int32_t i)
+{
+    const ts_mesh *m = &v->m;
+    PREFETCH_SPAN(m->ring[i], sizeof m->ring[i]);
+    PREFETCH_SPAN(m->star[i], sizeof m->star[i]);
+    PREFETCH_SPAN(v->grid.list[i], sizeof v->grid.list[i]);
+    TS_PREFETCH((const char *)v->grid.list[i] + 64);
+}
+
+TS_INLINE void ahead_vertex_move(const ts_vesicle *v, int32_t i)
 {
     const ts_mesh *m = &v->m;
     const int n = m->nn[i];
@@ -959,6 +984,7 @@ static inline void ahead_vertex_move(const ts_vesicle *v, int32_t i)
         TS_PREFETCH(m->tri[t]);
         TS_PREFETCH(&v->tvol[t]);
         TS_PREFETCH(&v->tarea[t]);
+        TS_PREFETCH(v->tbond[t]);
         TS_PREFETCH(&v->vfix[k]); /* 64 bytes on a 64-byte boundary */
         TS_PREFETCH(m->x[k]);
         TS_PREFETCH(&v->ebend[k]);
@@ -973,6 +999,7 @@ TS_HOT void ts_move_vertices(ts_vesicle *v, ts_rng *rng)
         return;
     }
     for (int32_t i = 0; i < nv; i++) {
+        if (i + 2 * VERTEX_AHEAD < nv) ahead_vertex_rows(v, i + 2 * VERTEX_AHEAD);
         if (i + VERTEX_AHEAD < nv) ahead_vertex_move(v, i + VERTEX_AHEAD);
         ts_move_vertex(v, i, rng, NULL);
     }
