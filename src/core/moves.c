@@ -829,17 +829,18 @@ ts_move_result ts_move_flip_u(ts_vesicle *v, int32_t b, double u, ts_move_info *
 /* ---- the sweep's flip attempts, with look-ahead prefetching ------------------------------------- */
 
 /* At N = 50002 the state (50 MB) is larger than the caches, and the ~4% of flip attempts that pass the
- * cached tests each read some eighty lines scattered over it: the four vertices' rows, the two
- * triangles' rows, and the triangles of the four stars. In program order these are chains of
- * dependent misses (bond -> quad -> rings and stars -> triangles), and a flip took 3-4x as long as
- * with its data in cache. The bond an attempt draws is a function of the next random word, which
- * ts_rng_peek reads without drawing it, so the attempts AHEAD_DRAW ahead are known (up to a word
- * taken by a Metropolis draw in between, which only makes the guess one attempt early). Three stages,
- * each on the lines the previous one brought in: the quad of a bond that passes the cached tests; its
- * four vertices' rows; the two triangles and the stars' triangles. Prefetches change nothing but
- * timing: same draws, same bits (tests/unit/test_moves.c). The queue costs a few nanoseconds per
- * attempt, more than it saves while the state fits the caches, so ts_vesicle_refresh turns it on only
- * from TS_LOOK_AHEAD_MIN_NV vertices (docs/performance.md, round 5). */
+ * cached tests each read some sixty lines scattered over it: the bond's quad, the four vertices'
+ * rows, the two triangles' rows. In program order these are chains of dependent misses (bond ->
+ * quad -> rings and stars -> triangles); such a flip took 3-4x as long as with its data in cache.
+ * The bond an attempt draws is a function of the next random word, which ts_rng_peek reads without
+ * drawing it, so the bonds of the attempts ahead are known: a word taken by a Metropolis draw in
+ * between only makes a guess one attempt early. A ring of guesses, AHEAD_BOND attempts deep, and four
+ * stages, each reading only lines an earlier one requested: the bond's cached-test byte
+ * (AHEAD_BOND); if the tests pass, its quad (AHEAD_TEST); the quad's vertex rows (AHEAD_VERTICES);
+ * the two triangles (AHEAD_TRIANGLES). Prefetches change nothing but timing: same draws, same bits
+ * (tests/unit/test_determinism.c). The stages cost a few nanoseconds per attempt, more than they
+ * save while the state is served by the L3, so ts_vesicle_refresh turns them on only from
+ * TS_LOOK_AHEAD_MIN_NV vertices (docs/performance.md, round 5). */
 enum { AHEAD_RING = 64, AHEAD_BOND = 40, AHEAD_TEST = 28, AHEAD_VERTICES = 16, AHEAD_TRIANGLES = 6 };
 
 /* The bonds that the attempts q + 1 .. q + AHEAD_BOND will draw (as far as known), by attempt modulo
@@ -856,7 +857,7 @@ static inline void prefetch_span(const void *p, size_t n)
 }
 #define PREFETCH_SPAN(p, n) prefetch_span((p), (n))
 
-static inline void ahead_vertex(const ts_vesicle *v, int32_t w)
+TS_INLINE void ahead_vertex(const ts_vesicle *v, int32_t w)
 {
     const ts_mesh *m = &v->m;
     PREFETCH_SPAN(m->x[w], sizeof m->x[w]);
@@ -875,7 +876,7 @@ static inline void ahead_vertex(const ts_vesicle *v, int32_t w)
     TS_PREFETCH(&v->type[w]);
 }
 
-static inline void ahead_triangle(const ts_vesicle *v, int32_t t)
+TS_INLINE void ahead_triangle(const ts_vesicle *v, int32_t t)
 {
     const char *f = (const char *)&v->tfix[t];
     TS_PREFETCH(f);
@@ -957,8 +958,8 @@ TS_HOT void ts_move_flips(ts_vesicle *v, int32_t attempts, ts_rng *rng)
 /* The vertex sweep walks the vertices in index order, but a move reads its star triangles' rows and
  * its ring's sums, positions and energies, which lie in other layers of the bipyramid's numbering:
  * some sixty streams, more than the hardware prefetchers follow. With v->look_ahead the sweep asks
- * for those lines VERTEX_AHEAD vertices ahead (0.80-0.88x the vertex phase's time at N = 50002; at
- * N = 502, 1.04x, hence the threshold). */
+ * for those lines VERTEX_AHEAD vertices ahead, and for the vertex's own rows twice as far ahead
+ * (0.80-0.85x the vertex phase's time at N = 50002; 1.04x at N = 502, where everything is cached). */
 enum { VERTEX_AHEAD = 6 };
 
 /* Vertex i's own rows, which ahead_vertex_move reads VERTEX_AHEAD vertices later: in index order, but
@@ -968,8 +969,10 @@ TS_INLINE void ahead_vertex_rows(const ts_vesicle *v, int32_t i)
     const ts_mesh *m = &v->m;
     PREFETCH_SPAN(m->ring[i], sizeof m->ring[i]);
     PREFETCH_SPAN(m->star[i], sizeof m->star[i]);
-    PREFETCH_SPAN(v->grid.list[i], sizeof v->grid.list[i]);
-    TS_PREFETCH((const char *)v->grid.list[i] + 64);
+    const char *l = (const char *)v->grid.list[i]; /* 96 bytes */
+    TS_PREFETCH(l);
+    TS_PREFETCH(l + 64);
+    TS_PREFETCH(l + sizeof v->grid.list[i] - 1);
 }
 
 TS_INLINE void ahead_vertex_move(const ts_vesicle *v, int32_t i)

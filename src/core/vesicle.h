@@ -104,7 +104,7 @@ typedef struct ts_vesicle {
 
 /* From this many vertices the state outgrows the caches and ts_vesicle_refresh sets v->look_ahead
  * (docs/performance.md, round 5: below it the look-ahead costs more than it saves). */
-#define TS_LOOK_AHEAD_MIN_NV 20000
+#define TS_LOOK_AHEAD_MIN_NV 12000
 
 /* Create a vesicle from parameters: bipyramid mesh, CMC placement with the run's RNG (species counts
  * from p), all caches computed. Returns 0 on success, -1 on allocation failure, -2 on bad parameters. */

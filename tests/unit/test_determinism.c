@@ -87,6 +87,19 @@ static void look_ahead_changes_nothing(void)
         CHECK_MSG(h_on == h_off && on == off, "case %zu: the look-ahead changed the run", c);
     }
     CHECK(run_ahead(42, 50, 0.0, 1, NULL) == 0xf3cf38184f2acbcbull);
+    /* and it is on exactly from TS_LOOK_AHEAD_MIN_NV vertices: nshell 48 and 49 bracket 12000 */
+    for (int ns = 48; ns <= 49; ns++) {
+        ts_params p;
+        ts_params_defaults(&p);
+        p.nshell = ns;
+        ts_rng *rng = ts_rng_create(1);
+        ts_vesicle v;
+        CHECK(rng && ts_vesicle_create(&v, &p, rng) == 0);
+        CHECK_MSG(v.look_ahead == (v.m.nv >= TS_LOOK_AHEAD_MIN_NV), "N = %d: look_ahead %d", (int)v.m.nv, v.look_ahead);
+        CHECK(v.look_ahead == (ns == 49));
+        ts_vesicle_free(&v);
+        ts_rng_destroy(rng);
+    }
 }
 
 TEST_MAIN("determinism", golden_hash, same_seed_same_bits, look_ahead_changes_nothing)
