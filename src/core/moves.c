@@ -8,7 +8,10 @@
  * shares with i. The sums are integers (geometry.h), so this is exact and has the bits of a full
  * recomputation, which the reference implementation kept below (v->reference_moves) does in place and
  * undoes. Only for an active force are the trial normals put in place (and back on rejection); an
- * accepted move commits the buffers. docs/performance.md has the measurements. */
+ * accepted move commits the buffers. The flip (cotangent scheme) does the same for its two triangles
+ * and four vertices and changes the topology only when accepted (flip_eval_cotan). The sweep's loops
+ * (ts_move_vertices, ts_move_flips) prefetch the moves ahead on large meshes. docs/performance.md has
+ * the measurements. */
 #include "moves.h"
 
 #include <math.h>
@@ -679,6 +682,101 @@ TS_INLINE void flip_star_sums(ts_vesicle *v, const int32_t tri[2], int32_t old_t
     }
 }
 
+/* Cotangent scheme, fast path: the flip is evaluated without touching the mesh or the caches. The two
+ * new triangles are computed into locals; each quad vertex's trial star sum is its cached sum minus
+ * the old triangles' contributions plus the new ones' (exact integer sums, as flip_star_sums and a
+ * recomputation); only an accepted flip changes the topology and commits. A rejected one, three in
+ * four of those that get this far, then costs neither a backup nor a restore. Same operations in the
+ * same order as the reference path below (v->reference_moves), so the same bits
+ * (tests/unit/test_fastpath.c). quad = (it, k, km, kp) with lm = (it, km, k), lp = (it, k, kp); j:
+ * position of k in the ring of it. */
+TS_INLINE ts_move_result flip_eval_cotan(ts_vesicle *v, int32_t b, const int32_t quad[4], int32_t lm, int32_t lp,
+                                         int j, ts_rng *rng, double u_fixed, ts_move_info *info)
+{
+    ts_mesh *m = &v->m;
+    const ts_params *p = &v->p;
+    const int32_t it = quad[0], k = quad[1], km = quad[2], kp = quad[3];
+    const bool angles_on = ts_geom_needs_angles(v);
+    const int32_t tl[2] = {lm, lp};
+    /* new corners in the old slots: lm (it, km, k) -> (kp, km, k), lp (it, k, kp) -> (it, km, kp) */
+    int32_t told[2][3], tnew[2][3];
+    memcpy(told[0], m->tri[lm], sizeof told[0]);
+    memcpy(told[1], m->tri[lp], sizeof told[1]);
+    memcpy(tnew, told, sizeof tnew);
+    replace3(tnew[0], it, kp);
+    replace3(tnew[1], k, km);
+    ts_tri_geom gn[2];
+    ts_tri_fix fn[2];
+    int64_t afn[2][3];
+    bool ok = true;
+    for (int e = 0; e < 2; e++)
+        ok &= ts_geom_tri_compute(m->x[tnew[e][0]], m->x[tnew[e][1]], m->x[tnew[e][2]], angles_on, &gn[e], &fn[e],
+                                  afn[e]);
+    double dE = ok ? 0.0 : NAN; /* a degenerate new triangle is rejected as non-finite */
+    ts_star_fix S[4];
+    ts_vtx_geom g[4];
+    double eb[4];
+    for (int q = 0; q < 4; q++) {
+        const int32_t u = quad[q];
+        S[q] = v->vfix[u];
+        for (int e = 0; e < 2; e++)
+            star_fix_replace(&S[q], &v->tfix[tl[e]], v->tafix[tl[e]], corner_or_none(told[e], u), &fn[e], afn[e],
+                             corner_or_none(tnew[e], u), angles_on);
+        ts_geom_vertex_eval(&S[q], angles_on, &g[q]);
+        eb[q] = ts_energy_bending_of(v, u, g[q].area, g[q].curv, angles_on ? g[q].gauss : v->gauss[u]);
+        dE += eb[q] - v->ebend[u];
+    }
+    const double ebind_new = ts_energy_binding(v, km, kp);
+    dE += ebind_new - v->ebind[b];
+    double stretch[2] = {0.0, 0.0};
+    if (p->stretch_on) {
+        stretch[0] = ts_energy_stretching(v, gn[0].area);
+        stretch[1] = ts_energy_stretching(v, gn[1].area);
+        dE += stretch[0] + stretch[1] - v->estretch[lm] - v->estretch[lp];
+    }
+    const double dV = gn[0].vol + gn[1].vol - v->tvol[lm] - v->tvol[lp];
+    const double dA = gn[0].area + gn[1].area - v->tarea[lm] - v->tarea[lp];
+    if (p->pressure_on) dE -= p->pressure * dV;
+    if (info) info->dE = dE;
+    if (p->constarea == 2 && fabs(v->total_area + dA - v->A0) > v->epsarea) return TS_REJ_AREA;
+    if (p->constvol == 2 && fabs(v->volume + dV - v->V0) > v->epsvol) return TS_REJ_VOLUME;
+    if (!isfinite(dE)) return TS_REJ_NONFINITE;
+    if (metropolis_reject(dE, rng, u_fixed)) return TS_REJ_METROPOLIS;
+
+    /* accepted: topology (reference §6.3, stars aligned with rings), then the caches */
+    ring_remove(v, it, j, lp);
+    ring_remove(v, k, ts_mesh_ring_index(m, k, it), lm);
+    ring_insert(v, km, ts_mesh_ring_index(m, km, k), kp, lm, lp);
+    ring_insert(v, kp, ts_mesh_ring_index(m, kp, it), km, lp, lm);
+    for (int e = 0; e < 2; e++) {
+        const int32_t t = tl[e];
+        memcpy(m->tri[t], tnew[e], sizeof tnew[e]);
+        v->tfix[t] = fn[e];
+        v->tarea[t] = gn[e].area;
+        v->tvol[t] = gn[e].vol;
+        if (angles_on) {
+            memcpy(v->tafix[t], afn[e], sizeof afn[e]);
+            memcpy(v->tangle[t], gn[e].angle, sizeof gn[e].angle);
+        }
+        if (p->stretch_on) v->estretch[t] = stretch[e];
+    }
+    for (int q = 0; q < 4; q++) {
+        const int32_t u = quad[q];
+        memcpy(v->vfix[u].s, S[q].s, 4 * sizeof(int64_t)); /* in the halves it was written in */
+        memcpy(v->vfix[u].s + 4, S[q].s + 4, 4 * sizeof(int64_t));
+        flip_star_corners(v, u, lm, lp);
+        ts_geom_vertex_store(v, u, &g[q], angles_on);
+        v->ebend[u] = eb[q];
+    }
+    m->bond[b][0] = km;
+    m->bond[b][1] = kp;
+    v->ebind[b] = ebind_new;
+    update_edge_caches(v, b, it, k, km, kp, lm, lp, told[0], told[1]);
+    v->volume += dV;
+    v->total_area += dA;
+    return TS_MOVE_ACCEPTED;
+}
+
 TS_HOT static ts_move_result flip(ts_vesicle *v, int32_t b, ts_rng *rng, double u_fixed, ts_move_info *info)
 {
     ts_mesh *m = &v->m;
@@ -733,6 +831,12 @@ TS_HOT static ts_move_result flip(ts_vesicle *v, int32_t b, ts_rng *rng, double 
     const int32_t lm = m->star[it][jm]; /* (it, km, k) */
     const int32_t lp = m->star[it][j];  /* (it, k, kp) */
     const int32_t quad[4] = {it, k, km, kp};
+    if (p->scheme == TS_SCHEME_COTAN && !v->reference_moves) {
+        r = flip_eval_cotan(v, b, quad, lm, lp, j, rng, u_fixed, info);
+        goto done;
+    }
+    /* Reference path (any scheme): change the topology and recompute the caches in place, restore
+     * both from a backup if the flip is rejected. */
     const int32_t tl[2] = {lm, lp};
     const bool angles_on = ts_geom_needs_angles(v);
     row_backup rb[4];

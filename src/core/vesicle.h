@@ -97,8 +97,8 @@ typedef struct ts_vesicle {
     bool look_ahead;       /* the sweep's vertex moves and flips prefetch the data of the moves ahead
                             * (moves.c); set by ts_vesicle_refresh from the size, TS_LOOK_AHEAD_MIN_NV;
                             * no effect on results */
-    bool reference_moves;  /* tests: run the reference vertex move (back up, recompute in place, restore)
-                            * instead of the fast path; both give the same bits (moves.c) */
+    bool reference_moves;  /* tests: run the reference vertex move and flip (change in place, recompute,
+                            * restore on rejection) instead of the fast paths; same bits (moves.c) */
     ts_force_ws *fws;      /* Vicsek search scratch, owned; written through const ts_vesicle * (force.c) */
 } ts_vesicle;
 

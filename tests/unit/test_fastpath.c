@@ -1,8 +1,8 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later
  * Fast paths (docs/performance.md): the incremental vertex move, the cached flip tests and the spatial
  * neighbour lists must not change a single bit of the trajectory.
- *  - the fast vertex move and the reference move (v.reference_moves) give the same state bit for bit,
- *    for every energy term and curvature model;
+ *  - the fast vertex move and flip and the reference ones (v.reference_moves) give the same state bit
+ *    for bit, for every energy term and curvature model;
  *  - every incrementally kept cache equals a full recomputation bit for bit (a refresh changes nothing
  *    but the running totals), and the topology caches agree with the topology. */
 #include <string.h>
@@ -89,7 +89,7 @@ static void params_for(const scenario *sc, ts_params *p)
     sc->setup(p);
 }
 
-/* Fast and reference vertex moves from the same seed: the same bits after every few sweeps. */
+/* Fast and reference vertex moves and flips from the same seed: the same bits after every sweep. */
 static void fast_equals_reference(void)
 {
     for (size_t s = 0; s < sizeof scenarios / sizeof scenarios[0]; s++) {
