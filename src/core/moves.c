@@ -23,6 +23,27 @@
 #include "schemes.h"
 #include "target.h"
 
+/* Copies of fixed-point records in 32-byte rows, the width they are written in: one vector move per
+ * row in the AVX versions (a struct assignment compiled to 16-byte moves), and a row just stored is
+ * forwarded to its load whole. */
+TS_INLINE void copy_row(int64_t dst[4], const int64_t src[4])
+{
+    ts_v4i t;
+    memcpy(&t, src, sizeof t);
+    memcpy(dst, &t, sizeof t);
+}
+
+TS_INLINE void copy_tri_fix(ts_tri_fix *dst, const ts_tri_fix *src)
+{
+    for (int r = 0; r < 4; r++) copy_row(dst->rows[r], src->rows[r]);
+}
+
+TS_INLINE void copy_star_fix(ts_star_fix *dst, const ts_star_fix *src)
+{
+    copy_row(dst->s, src->s);
+    copy_row(dst->s + 4, src->s + 4);
+}
+
 /* Metropolis with the reference's draw rule: a uniform is drawn only when dE >= 0. u_fixed >= 0
  * replaces the draw (tests). */
 static inline bool metropolis_reject(double dE, ts_rng *rng, double u_fixed)
@@ -80,7 +101,7 @@ static inline ts_move_result vertex_energy_rest(const ts_vesicle *v, int32_t i, 
     /* active work with the trial-state normals (reference §5.4 step 7, D11) */
     ex->dir[0] = ex->dir[1] = ex->dir[2] = 0;
     ex->work = 0;
-    ex->active = ts_energy_force_direction(v, i, ex->dir);
+    ex->active = ts_energy_force_on(v, i) && ts_energy_force_direction(v, i, ex->dir); /* no call when passive */
     if (ex->active) {
         ex->work = v->f[i] * (ex->dir[0] * dx[0] + ex->dir[1] * dx[1] + ex->dir[2] * dx[2]);
         *dE -= ex->work;
@@ -305,7 +326,7 @@ TS_HOT static ts_move_result vertex_eval_cotan(ts_vesicle *v, int32_t i, const d
         const int32_t t = star[j];
         v->tarea[t] = tg.area[j];
         v->tvol[t] = tg.vol[j];
-        v->tfix[t] = tf[j];
+        copy_tri_fix(&v->tfix[t], &tf[j]);
         if (angles_on) {
             memcpy(v->tangle[t], tangle[j], sizeof tangle[j]);
             memcpy(v->tafix[t], taf[j], sizeof taf[j]);
@@ -314,7 +335,7 @@ TS_HOT static ts_move_result vertex_eval_cotan(ts_vesicle *v, int32_t i, const d
     }
     for (int q = 0; q <= nn; q++) {
         const int32_t k = vid[q];
-        v->vfix[k] = S[q];
+        copy_star_fix(&v->vfix[k], &S[q]);
         v->area[k] = g.area[q];
         v->curv[k] = g.curv[q];
         if (angles_on) v->gauss[k] = g.gauss[q];
@@ -671,10 +692,7 @@ TS_INLINE void flip_star_sums(ts_vesicle *v, const int32_t tri[2], int32_t old_t
         for (int e = 0; e < 2; e++)
             star_fix_replace(&S, &b->tfix[e], b->tafix[e], corner_or_none(old_tri[e], u), &v->tfix[tri[e]],
                              v->tafix[tri[e]], corner_or_none(m->tri[tri[e]], u), angles_on);
-        /* stored back in the two 32-byte halves it was written in: one 64-byte load of them could not
-         * be forwarded from the store buffer */
-        memcpy(v->vfix[u].s, S.s, 4 * sizeof(int64_t));
-        memcpy(v->vfix[u].s + 4, S.s + 4, 4 * sizeof(int64_t));
+        copy_star_fix(&v->vfix[u], &S);
         flip_star_corners(v, u, tri[0], tri[1]);
         ts_vtx_geom g;
         ts_geom_vertex_eval(&S, angles_on, &g);
@@ -751,7 +769,7 @@ TS_INLINE ts_move_result flip_eval_cotan(ts_vesicle *v, int32_t b, const int32_t
     for (int e = 0; e < 2; e++) {
         const int32_t t = tl[e];
         memcpy(m->tri[t], tnew[e], sizeof tnew[e]);
-        v->tfix[t] = fn[e];
+        copy_tri_fix(&v->tfix[t], &fn[e]);
         v->tarea[t] = gn[e].area;
         v->tvol[t] = gn[e].vol;
         if (angles_on) {
@@ -762,8 +780,7 @@ TS_INLINE ts_move_result flip_eval_cotan(ts_vesicle *v, int32_t b, const int32_t
     }
     for (int q = 0; q < 4; q++) {
         const int32_t u = quad[q];
-        memcpy(v->vfix[u].s, S[q].s, 4 * sizeof(int64_t)); /* in the halves it was written in */
-        memcpy(v->vfix[u].s + 4, S[q].s + 4, 4 * sizeof(int64_t));
+        copy_star_fix(&v->vfix[u], &S[q]);
         flip_star_corners(v, u, lm, lp);
         ts_geom_vertex_store(v, u, &g[q], angles_on);
         v->ebend[u] = eb[q];
