@@ -958,16 +958,17 @@ ts_move_result ts_move_flip_u(ts_vesicle *v, int32_t b, double u, ts_move_info *
  * between only makes a guess one attempt early. A ring of guesses, AHEAD_BOND attempts deep, and four
  * stages, each reading only lines an earlier one requested: the bond's cached-test byte
  * (AHEAD_BOND); if the tests pass, its quad (AHEAD_TEST); the quad's vertex rows (AHEAD_VERTICES);
- * the two triangles (AHEAD_TRIANGLES). Prefetches change nothing but timing: same draws, same bits
+ * the two triangles (AHEAD_TRIANGLES); the quads of their other edges (AHEAD_EDGES). Prefetches change nothing but timing: same draws, same bits
  * (tests/unit/test_determinism.c). The stages cost a few nanoseconds per attempt, more than they
  * save while the state is served by the L3, so ts_vesicle_refresh turns them on only from
  * TS_LOOK_AHEAD_MIN_NV vertices (docs/performance.md, round 5). */
-enum { AHEAD_RING = 64, AHEAD_BOND = 40, AHEAD_TEST = 28, AHEAD_VERTICES = 16, AHEAD_TRIANGLES = 6 };
+enum { AHEAD_RING = 64, AHEAD_BOND = 40, AHEAD_TEST = 28, AHEAD_VERTICES = 16, AHEAD_TRIANGLES = 6, AHEAD_EDGES = 2 };
 
 /* The bonds that the attempts q + 1 .. q + AHEAD_BOND will draw (as far as known), by attempt modulo
  * AHEAD_RING. */
 typedef struct flip_ring {
     int32_t bond[AHEAD_RING];
+    int32_t tri[AHEAD_RING][2]; /* the bond's two triangles, found by the triangle stage, or -1 */
 } flip_ring;
 
 /* The lines of an object of n bytes (n <= 64) at p: one or two. */
@@ -1044,18 +1045,29 @@ TS_INLINE void ahead_step(const ts_vesicle *v, const ts_rng *rng, double inv, in
             if (quad[u] >= 0) ahead_vertex(v, quad[u]);
     }
     const int32_t b3 = a->bond[(q + AHEAD_TRIANGLES) % AHEAD_RING];
+    int32_t *t3 = a->tri[(q + AHEAD_TRIANGLES) % AHEAD_RING];
+    t3[0] = t3[1] = -1;
     if (ahead_passes(v, b3)) {
         const int32_t *quad = v->bquad[b3];
-        if (quad[0] < 0 || quad[1] < 0 || quad[2] < 0 || quad[3] < 0) return;
-        const int32_t it = quad[0];
-        const int j = ts_mesh_ring_index(m, it, quad[1]);
-        if (j < 0) return;
-        const int n = m->nn[it];
-        ahead_triangle(v, m->star[it][j > 0 ? j - 1 : n - 1]);
-        ahead_triangle(v, m->star[it][j]);
-        TS_PREFETCH(&v->ebind[b3]);
-        TS_PREFETCH(m->bond[b3]);
+        const int j = quad[0] >= 0 && quad[1] >= 0 && quad[2] >= 0 && quad[3] >= 0 ? ts_mesh_ring_index(m, quad[0], quad[1]) : -1;
+        if (j >= 0) {
+            const int32_t it = quad[0], n = m->nn[it];
+            t3[0] = m->star[it][j > 0 ? j - 1 : n - 1];
+            t3[1] = m->star[it][j];
+            ahead_triangle(v, t3[0]);
+            ahead_triangle(v, t3[1]);
+            TS_PREFETCH(&v->ebind[b3]);
+            TS_PREFETCH(m->bond[b3]);
+        }
     }
+    /* the quads of the four sides, which an accepted flip updates (update_edge_caches) */
+    const int32_t *t4 = a->tri[(q + AHEAD_EDGES) % AHEAD_RING];
+    if (t4[0] >= 0)
+        for (int e = 0; e < 2; e++)
+            for (int c = 0; c < 3; c++) {
+                const int32_t side = v->tbond[t4[e]][c];
+                if (side >= 0) TS_PREFETCH(v->bquad[side]);
+            }
 }
 
 TS_HOT void ts_move_flips(ts_vesicle *v, int32_t attempts, ts_rng *rng)
@@ -1068,6 +1080,7 @@ TS_HOT void ts_move_flips(ts_vesicle *v, int32_t attempts, ts_rng *rng)
     const double inv = 1.0 / (double)(0xffffffffu / nb);
     flip_ring a;
     for (int d = 0; d < AHEAD_BOND; d++) a.bond[d] = ahead_bond(v, rng, inv, d);
+    for (int d = 0; d < AHEAD_RING; d++) a.tri[d][0] = a.tri[d][1] = -1;
     for (int32_t q = 0; q < attempts; q++) {
         ahead_step(v, rng, inv, q, &a);
         ts_move_flip_sweep(v, (int32_t)ts_rng_uniform_int(rng, nb), rng);
@@ -1079,8 +1092,9 @@ TS_HOT void ts_move_flips(ts_vesicle *v, int32_t attempts, ts_rng *rng)
 /* The vertex sweep walks the vertices in index order, but a move reads its star triangles' rows and
  * its ring's sums, positions and energies, which lie in other layers of the bipyramid's numbering:
  * some sixty streams, more than the hardware prefetchers follow. With v->look_ahead the sweep asks
- * for those lines VERTEX_AHEAD vertices ahead, and for the vertex's own rows twice as far ahead
- * (0.80-0.85x the vertex phase's time at N = 50002; 1.04x at N = 502, where everything is cached). */
+ * for those lines VERTEX_AHEAD vertices ahead, for the vertex's own rows twice as far ahead and, half
+ * as far, for the quads an accepted move updates (0.79x the vertex phase's time at N = 50002; 1.04x at
+ * N = 502, where everything is cached). */
 enum { VERTEX_AHEAD = 6 };
 
 /* Vertex i's own rows, which ahead_vertex_move reads VERTEX_AHEAD vertices later: in index order, but
@@ -1112,6 +1126,20 @@ TS_INLINE void ahead_vertex_move(const ts_vesicle *v, int32_t i)
         TS_PREFETCH(&v->vfix[k]); /* 64 bytes on a 64-byte boundary */
         TS_PREFETCH(m->x[k]);
         TS_PREFETCH(&v->ebend[k]);
+        TS_PREFETCH(&v->c0[k]);
+        TS_PREFETCH(&v->kappa[k]);
+    }
+}
+
+/* The quads of the bonds opposite i in its star, whose flip length tests an accepted move of i
+ * updates (vertex_accept), from the edge rows ahead_vertex_move requested. */
+TS_INLINE void ahead_vertex_bonds(const ts_vesicle *v, int32_t i)
+{
+    const int32_t *star = v->m.star[i];
+    const uint8_t *sc = v->scorner[i];
+    for (int j = 0; j < v->m.nn[i]; j++) {
+        const int32_t e = v->tbond[star[j]][sc[j]];
+        if (e >= 0) TS_PREFETCH(v->bquad[e]);
     }
 }
 
@@ -1125,6 +1153,7 @@ TS_HOT void ts_move_vertices(ts_vesicle *v, ts_rng *rng)
     for (int32_t i = 0; i < nv; i++) {
         if (i + 2 * VERTEX_AHEAD < nv) ahead_vertex_rows(v, i + 2 * VERTEX_AHEAD);
         if (i + VERTEX_AHEAD < nv) ahead_vertex_move(v, i + VERTEX_AHEAD);
+        if (i + VERTEX_AHEAD / 2 < nv) ahead_vertex_bonds(v, i + VERTEX_AHEAD / 2);
         ts_move_vertex(v, i, rng, NULL);
     }
 }
