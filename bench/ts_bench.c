@@ -21,6 +21,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "moves.h"
 #include "params.h"
 #include "rng.h"
 #include "sweep.h"
@@ -196,6 +197,7 @@ typedef struct options {
     bool header;
     const char *csv;
     int look_ahead;       /* -1: as ts_vesicle_refresh sets it (by size); 0 or 1: forced */
+    bool phases;          /* time the vertex moves and the flips of each sweep apart */
 } options;
 
 /* The clock of the timed loops: by default the CPU time of this thread, so that a shared machine
@@ -222,7 +224,7 @@ static void print_header(FILE *out)
                  "ns_per_vertex_sweep,vertex_acceptance,flip_acceptance");
     for (int r = 1; r < TS_REJ_COUNT; r++) fprintf(out, ",vertex_rej_%s", result_names[r]);
     for (int r = 1; r < TS_REJ_COUNT; r++) fprintf(out, ",flip_rej_%s", result_names[r]);
-    fprintf(out, ",peak_rss_kb,clock,compiler,flags,git_revision,kernels,look_ahead\n");
+    fprintf(out, ",peak_rss_kb,clock,compiler,flags,git_revision,kernels,look_ahead,vertex_ns,flip_ns\n");
 }
 
 /* ts_center through ts_vesicle_refresh, then the --look-ahead choice. */
@@ -258,10 +260,20 @@ static int run_case(const options *o, const scenario *sc, int nshell, FILE *out)
     for (long s = 0; s < warmup; s++) ts_sweep(&v, rng);
     if (center(o, &v) != 0) return 1;
     memset(&v.count, 0, sizeof v.count);
-    double rate[MAX_REPS];
+    double rate[MAX_REPS], t_vertex = 0, t_flip = 0;
     for (int r = 0; r < reps; r++) {
         double t0 = now_s();
-        for (long s = 0; s < sweeps; s++) ts_sweep(&v, rng);
+        if (o->phases)
+            for (long s = 0; s < sweeps; s++) { /* ts_sweep, with a clock read between its two loops */
+                const double a = now_s();
+                ts_move_vertices(&v, rng);
+                const double b = now_s();
+                ts_move_flips(&v, 3 * v.m.nv, rng);
+                t_vertex += b - a;
+                t_flip += now_s() - b;
+            }
+        else
+            for (long s = 0; s < sweeps; s++) ts_sweep(&v, rng);
         double t1 = now_s();
         rate[r] = (double)sweeps / (t1 - t0);
         /* between repetitions, as the run loop does between outer iterations (not timed) */
@@ -281,8 +293,13 @@ static int run_case(const options *o, const scenario *sc, int nshell, FILE *out)
             (double)c->flip_result[TS_MOVE_ACCEPTED] * fa);
     for (int r = 1; r < TS_REJ_COUNT; r++) fprintf(out, ",%.5f", (double)c->vertex_result[r] * va);
     for (int r = 1; r < TS_REJ_COUNT; r++) fprintf(out, ",%.5f", (double)c->flip_result[r] * fa);
-    fprintf(out, ",%ld,%s,\"%s\",\"%s %s\",%s,%s,%d\n", ru.ru_maxrss, bench_clock == CLOCK_MONOTONIC ? "wall" : "cpu",
+    fprintf(out, ",%ld,%s,\"%s\",\"%s %s\",%s,%s,%d", ru.ru_maxrss, bench_clock == CLOCK_MONOTONIC ? "wall" : "cpu",
             COMPILER, TS_BENCH_BUILD_TYPE, TS_BENCH_FLAGS, TS_GIT_REVISION, ts_target_kernels(), v.look_ahead ? 1 : 0);
+    if (o->phases) {
+        const double per = 1e9 / ((double)reps * (double)sweeps * nv);
+        fprintf(out, ",%.1f,%.1f\n", t_vertex * per, t_flip * per);
+    } else
+        fprintf(out, ",,\n");
     fflush(out);
     ts_vesicle_free(&v);
     ts_rng_destroy(rng);
@@ -329,13 +346,15 @@ static void usage(FILE *f)
             "  --wall            time with the wall clock (default: this thread's CPU time)\n"
             "  --csv FILE        append rows to FILE instead of standard output\n"
             "  --look-ahead M    on, off or auto (default): the flips' prefetching look-ahead, which the\n"
-            "                    core turns on from %d vertices (column look_ahead)\n",
+            "                    core turns on from %d vertices (column look_ahead)\n"
+            "  --phases          also time the vertex moves and the flips of each sweep apart (columns\n"
+            "                    vertex_ns, flip_ns: ns per vertex per sweep; two more clock reads a sweep)\n",
             MAX_REPS, TS_LOOK_AHEAD_MIN_NV);
 }
 
 int main(int argc, char **argv)
 {
-    options o = {NULL, 0, 5, 0, -1, 1, false, true, true, NULL, -1};
+    options o = {NULL, 0, 5, 0, -1, 1, false, true, true, NULL, -1, false};
     for (int a = 1; a < argc; a++) {
         const char *k = argv[a];
         const char *val = a + 1 < argc ? argv[a + 1] : NULL;
@@ -343,6 +362,7 @@ int main(int argc, char **argv)
         else if (!strcmp(k, "--no-fork")) o.fork_cases = false;
         else if (!strcmp(k, "--no-header")) o.header = false;
         else if (!strcmp(k, "--wall")) bench_clock = CLOCK_MONOTONIC;
+        else if (!strcmp(k, "--phases")) o.phases = true;
         else if (!strcmp(k, "--help") || !strcmp(k, "-h")) {
             usage(stdout);
             return 0;
