@@ -703,10 +703,10 @@ TS_INLINE void flip_star_sums(ts_vesicle *v, const int32_t tri[2], int32_t old_t
 /* Cotangent scheme, fast path: the flip is evaluated without touching the mesh or the caches. The two
  * new triangles are computed into locals; each quad vertex's trial star sum is its cached sum minus
  * the old triangles' contributions plus the new ones' (exact integer sums, as flip_star_sums and a
- * recomputation); only an accepted flip changes the topology and commits. A rejected one, three in
- * four of those that get this far, then costs neither a backup nor a restore. Same operations in the
- * same order as the reference path below (v->reference_moves), so the same bits
- * (tests/unit/test_fastpath.c). quad = (it, k, km, kp) with lm = (it, km, k), lp = (it, k, kp); j:
+ * recomputation); only an accepted flip changes the topology and commits. No flip backs up its caches,
+ * and a rejected one (5-10% of those that get this far in the benchmark's states) restores nothing.
+ * Same operations in the same order as the reference path below (v->reference_moves), so the same
+ * bits (tests/unit/test_fastpath.c). quad = (it, k, km, kp) with lm = (it, km, k), lp = (it, k, kp); j:
  * position of k in the ring of it. */
 TS_INLINE ts_move_result flip_eval_cotan(ts_vesicle *v, int32_t b, const int32_t quad[4], int32_t lm, int32_t lp,
                                          int j, ts_rng *rng, double u_fixed, ts_move_info *info)
