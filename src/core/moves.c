@@ -955,11 +955,11 @@ ts_move_result ts_move_flip_u(ts_vesicle *v, int32_t b, double u, ts_move_info *
  * quad -> rings and stars -> triangles); such a flip took 3-4x as long as with its data in cache.
  * The bond an attempt draws is a function of the next random word, which ts_rng_peek reads without
  * drawing it, so the bonds of the attempts ahead are known: a word taken by a Metropolis draw in
- * between only makes a guess one attempt early. A ring of guesses, AHEAD_BOND attempts deep, and four
+ * between only makes a guess one attempt early. A ring of guesses, AHEAD_BOND attempts deep, and five
  * stages, each reading only lines an earlier one requested: the bond's cached-test byte
  * (AHEAD_BOND); if the tests pass, its quad (AHEAD_TEST); the quad's vertex rows (AHEAD_VERTICES);
- * the two triangles (AHEAD_TRIANGLES); the quads of their other edges (AHEAD_EDGES). Prefetches change nothing but timing: same draws, same bits
- * (tests/unit/test_determinism.c). The stages cost a few nanoseconds per attempt, more than they
+ * the two triangles (AHEAD_TRIANGLES); the quads of their other edges (AHEAD_EDGES). Prefetches
+ * change nothing but timing: same draws, same bits (tests/unit/test_determinism.c). The stages cost a few nanoseconds per attempt, more than they
  * save while the state is served by the L3, so ts_vesicle_refresh turns them on only from
  * TS_LOOK_AHEAD_MIN_NV vertices (docs/performance.md, round 5). */
 enum { AHEAD_RING = 64, AHEAD_BOND = 40, AHEAD_TEST = 28, AHEAD_VERTICES = 16, AHEAD_TRIANGLES = 6, AHEAD_EDGES = 2 };
@@ -972,23 +972,22 @@ typedef struct flip_ring {
 } flip_ring;
 
 /* The lines of an object of n bytes (n <= 64) at p: one or two. */
-static inline void prefetch_span(const void *p, size_t n)
+TS_INLINE void prefetch_span(const void *p, size_t n)
 {
     TS_PREFETCH(p);
     TS_PREFETCH((const char *)p + n - 1);
 }
-#define PREFETCH_SPAN(p, n) prefetch_span((p), (n))
 
 TS_INLINE void ahead_vertex(const ts_vesicle *v, int32_t w)
 {
     const ts_mesh *m = &v->m;
-    PREFETCH_SPAN(m->x[w], sizeof m->x[w]);
+    prefetch_span(m->x[w], sizeof m->x[w]);
     TS_PREFETCH(&m->nn[w]);
-    PREFETCH_SPAN(m->ring[w], sizeof m->ring[w]);
-    PREFETCH_SPAN(m->star[w], sizeof m->star[w]);
-    PREFETCH_SPAN(&v->vfix[w], sizeof v->vfix[w]);
-    PREFETCH_SPAN(v->scorner[w], sizeof v->scorner[w]);
-    PREFETCH_SPAN(v->normal[w], sizeof v->normal[w]);
+    prefetch_span(m->ring[w], sizeof m->ring[w]);
+    prefetch_span(m->star[w], sizeof m->star[w]);
+    prefetch_span(&v->vfix[w], sizeof v->vfix[w]);
+    prefetch_span(v->scorner[w], sizeof v->scorner[w]);
+    prefetch_span(v->normal[w], sizeof v->normal[w]);
     TS_PREFETCH(&v->area[w]);
     TS_PREFETCH(&v->curv[w]);
     TS_PREFETCH(&v->gauss[w]);
@@ -1004,9 +1003,9 @@ TS_INLINE void ahead_triangle(const ts_vesicle *v, int32_t t)
     TS_PREFETCH(f);
     TS_PREFETCH(f + 64);
     TS_PREFETCH(f + sizeof v->tfix[t] - 1);
-    PREFETCH_SPAN(v->m.tri[t], sizeof v->m.tri[t]);
-    PREFETCH_SPAN(v->tbond[t], sizeof v->tbond[t]);
-    PREFETCH_SPAN(v->tnormal[t], sizeof v->tnormal[t]);
+    prefetch_span(v->m.tri[t], sizeof v->m.tri[t]);
+    prefetch_span(v->tbond[t], sizeof v->tbond[t]);
+    prefetch_span(v->tnormal[t], sizeof v->tnormal[t]);
     TS_PREFETCH(&v->tarea[t]);
     TS_PREFETCH(&v->tvol[t]);
     TS_PREFETCH(&v->estretch[t]);
@@ -1028,8 +1027,8 @@ static inline bool ahead_passes(const ts_vesicle *v, int32_t b)
     return b >= 0 && !(v->bflip[b] & (TS_FLIP_VALENCE | TS_FLIP_FAR));
 }
 
-/* The stages before attempt q (see above). Each stage reads only lines an earlier one requested:
- * the bond's cached tests (AHEAD_BOND), its quad (AHEAD_TEST), its vertices' rows (AHEAD_VERTICES). */
+/* The five stages before attempt q (see above); a stage looks at the guess for the attempt its
+ * distance ahead. */
 TS_INLINE void ahead_step(const ts_vesicle *v, const ts_rng *rng, double inv, int32_t q, flip_ring *a)
 {
     const ts_mesh *m = &v->m;
@@ -1049,7 +1048,8 @@ TS_INLINE void ahead_step(const ts_vesicle *v, const ts_rng *rng, double inv, in
     t3[0] = t3[1] = -1;
     if (ahead_passes(v, b3)) {
         const int32_t *quad = v->bquad[b3];
-        const int j = quad[0] >= 0 && quad[1] >= 0 && quad[2] >= 0 && quad[3] >= 0 ? ts_mesh_ring_index(m, quad[0], quad[1]) : -1;
+        const bool defined = quad[0] >= 0 && quad[1] >= 0 && quad[2] >= 0 && quad[3] >= 0;
+        const int j = defined ? ts_mesh_ring_index(m, quad[0], quad[1]) : -1;
         if (j >= 0) {
             const int32_t it = quad[0], n = m->nn[it];
             t3[0] = m->star[it][j > 0 ? j - 1 : n - 1];
@@ -1102,8 +1102,8 @@ enum { VERTEX_AHEAD = 6 };
 TS_INLINE void ahead_vertex_rows(const ts_vesicle *v, int32_t i)
 {
     const ts_mesh *m = &v->m;
-    PREFETCH_SPAN(m->ring[i], sizeof m->ring[i]);
-    PREFETCH_SPAN(m->star[i], sizeof m->star[i]);
+    prefetch_span(m->ring[i], sizeof m->ring[i]);
+    prefetch_span(m->star[i], sizeof m->star[i]);
     const char *l = (const char *)v->grid.list[i]; /* 96 bytes */
     TS_PREFETCH(l);
     TS_PREFETCH(l + 64);
