@@ -373,7 +373,8 @@ int main(int argc, char **argv)
         else if (val && !strcmp(k, "--warmup")) o.warmup = atol(val), a++;
         else if (val && !strcmp(k, "--seed")) o.seed = strtoull(val, NULL, 10), a++;
         else if (val && !strcmp(k, "--csv")) o.csv = val, a++;
-        else if (val && !strcmp(k, "--look-ahead") && (!strcmp(val, "on") || !strcmp(val, "off") || !strcmp(val, "auto")))
+        else if (val && !strcmp(k, "--look-ahead") &&
+                 (!strcmp(val, "on") || !strcmp(val, "off") || !strcmp(val, "auto")))
             o.look_ahead = !strcmp(val, "on") ? 1 : !strcmp(val, "off") ? 0 : -1, a++;
         else {
             fprintf(stderr, "ts_bench: unknown or incomplete option '%s'\n", k);

@@ -53,10 +53,10 @@ static inline const char *ts_target_kernels(void)
 #define TS_INLINE static inline
 #endif
 
-/* ts_prefetch(p), TS_PREFETCH(p): ask for the cache line holding *p ahead of its use. On x86-64 an asm volatile
- * with the line as a memory operand: GCC treats __builtin_prefetch as free of side effects and
- * deleted every call of a helper made only of prefetches (docs/performance.md, round 3). A prefetch
- * never faults; p points into an object all the same at every use. */
+/* ts_prefetch(p): ask for the cache line holding *p ahead of its use. On x86-64 an asm volatile with
+ * the line as a memory operand: GCC treats __builtin_prefetch as free of side effects and deleted
+ * every call of a helper made only of prefetches (docs/performance.md, round 3). A prefetch never
+ * faults; p points into an object all the same at every use. */
 static inline void ts_prefetch(const void *p)
 {
 #if (defined(__GNUC__) || defined(__clang__)) && defined(__x86_64__)
@@ -67,6 +67,5 @@ static inline void ts_prefetch(const void *p)
     (void)p;
 #endif
 }
-#define TS_PREFETCH(p) ts_prefetch((const void *)(p))
 
 #endif

@@ -959,9 +959,10 @@ ts_move_result ts_move_flip_u(ts_vesicle *v, int32_t b, double u, ts_move_info *
  * stages, each reading only lines an earlier one requested: the bond's cached-test byte
  * (AHEAD_BOND); if the tests pass, its quad (AHEAD_TEST); the quad's vertex rows (AHEAD_VERTICES);
  * the two triangles (AHEAD_TRIANGLES); the quads of their other edges (AHEAD_EDGES). Prefetches
- * change nothing but timing: same draws, same bits (tests/unit/test_determinism.c). The stages cost a few nanoseconds per attempt, more than they
- * save while the state is served by the L3, so ts_vesicle_refresh turns them on only from
- * TS_LOOK_AHEAD_MIN_NV vertices (docs/performance.md, round 5). */
+ * change nothing but timing: same draws, same bits (tests/unit/test_determinism.c). The stages cost
+ * a few nanoseconds per attempt, more than they save while the state is served by the L3, so
+ * ts_vesicle_refresh turns them on only from TS_LOOK_AHEAD_MIN_NV vertices (docs/performance.md,
+ * round 5). */
 enum { AHEAD_RING = 64, AHEAD_BOND = 40, AHEAD_TEST = 28, AHEAD_VERTICES = 16, AHEAD_TRIANGLES = 6, AHEAD_EDGES = 2 };
 
 /* The bonds that the attempts q + 1 .. q + AHEAD_BOND will draw (as far as known), by attempt modulo
@@ -974,41 +975,41 @@ typedef struct flip_ring {
 /* The lines of an object of n bytes (n <= 64) at p: one or two. */
 TS_INLINE void prefetch_span(const void *p, size_t n)
 {
-    TS_PREFETCH(p);
-    TS_PREFETCH((const char *)p + n - 1);
+    ts_prefetch(p);
+    ts_prefetch((const char *)p + n - 1);
 }
 
 TS_INLINE void ahead_vertex(const ts_vesicle *v, int32_t w)
 {
     const ts_mesh *m = &v->m;
     prefetch_span(m->x[w], sizeof m->x[w]);
-    TS_PREFETCH(&m->nn[w]);
+    ts_prefetch(&m->nn[w]);
     prefetch_span(m->ring[w], sizeof m->ring[w]);
     prefetch_span(m->star[w], sizeof m->star[w]);
     prefetch_span(&v->vfix[w], sizeof v->vfix[w]);
     prefetch_span(v->scorner[w], sizeof v->scorner[w]);
     prefetch_span(v->normal[w], sizeof v->normal[w]);
-    TS_PREFETCH(&v->area[w]);
-    TS_PREFETCH(&v->curv[w]);
-    TS_PREFETCH(&v->gauss[w]);
-    TS_PREFETCH(&v->ebend[w]);
-    TS_PREFETCH(&v->kappa[w]);
-    TS_PREFETCH(&v->c0[w]);
-    TS_PREFETCH(&v->type[w]);
+    ts_prefetch(&v->area[w]);
+    ts_prefetch(&v->curv[w]);
+    ts_prefetch(&v->gauss[w]);
+    ts_prefetch(&v->ebend[w]);
+    ts_prefetch(&v->kappa[w]);
+    ts_prefetch(&v->c0[w]);
+    ts_prefetch(&v->type[w]);
 }
 
 TS_INLINE void ahead_triangle(const ts_vesicle *v, int32_t t)
 {
     const char *f = (const char *)&v->tfix[t];
-    TS_PREFETCH(f);
-    TS_PREFETCH(f + 64);
-    TS_PREFETCH(f + sizeof v->tfix[t] - 1);
+    ts_prefetch(f);
+    ts_prefetch(f + 64);
+    ts_prefetch(f + sizeof v->tfix[t] - 1);
     prefetch_span(v->m.tri[t], sizeof v->m.tri[t]);
     prefetch_span(v->tbond[t], sizeof v->tbond[t]);
     prefetch_span(v->tnormal[t], sizeof v->tnormal[t]);
-    TS_PREFETCH(&v->tarea[t]);
-    TS_PREFETCH(&v->tvol[t]);
-    TS_PREFETCH(&v->estretch[t]);
+    ts_prefetch(&v->tarea[t]);
+    ts_prefetch(&v->tvol[t]);
+    ts_prefetch(&v->estretch[t]);
 }
 
 /* The guess of the bond that attempt q + d draws: the quotient of ts_rng_uniform_int from the peeked
@@ -1034,9 +1035,9 @@ TS_INLINE void ahead_step(const ts_vesicle *v, const ts_rng *rng, double inv, in
     const ts_mesh *m = &v->m;
     const int32_t nb0 = ahead_bond(v, rng, inv, AHEAD_BOND);
     a->bond[(q + AHEAD_BOND) % AHEAD_RING] = nb0;
-    if (nb0 >= 0) TS_PREFETCH(&v->bflip[nb0]);
+    if (nb0 >= 0) ts_prefetch(&v->bflip[nb0]);
     const int32_t b1 = a->bond[(q + AHEAD_TEST) % AHEAD_RING];
-    if (ahead_passes(v, b1)) TS_PREFETCH(v->bquad[b1]);
+    if (ahead_passes(v, b1)) ts_prefetch(v->bquad[b1]);
     const int32_t b2 = a->bond[(q + AHEAD_VERTICES) % AHEAD_RING];
     if (ahead_passes(v, b2)) {
         const int32_t *quad = v->bquad[b2];
@@ -1056,8 +1057,8 @@ TS_INLINE void ahead_step(const ts_vesicle *v, const ts_rng *rng, double inv, in
             t3[1] = m->star[it][j];
             ahead_triangle(v, t3[0]);
             ahead_triangle(v, t3[1]);
-            TS_PREFETCH(&v->ebind[b3]);
-            TS_PREFETCH(m->bond[b3]);
+            ts_prefetch(&v->ebind[b3]);
+            ts_prefetch(m->bond[b3]);
         }
     }
     /* the quads of the four sides, which an accepted flip updates (update_edge_caches) */
@@ -1066,7 +1067,7 @@ TS_INLINE void ahead_step(const ts_vesicle *v, const ts_rng *rng, double inv, in
         for (int e = 0; e < 2; e++)
             for (int c = 0; c < 3; c++) {
                 const int32_t side = v->tbond[t4[e]][c];
-                if (side >= 0) TS_PREFETCH(v->bquad[side]);
+                if (side >= 0) ts_prefetch(v->bquad[side]);
             }
 }
 
@@ -1105,9 +1106,9 @@ TS_INLINE void ahead_vertex_rows(const ts_vesicle *v, int32_t i)
     prefetch_span(m->ring[i], sizeof m->ring[i]);
     prefetch_span(m->star[i], sizeof m->star[i]);
     const char *l = (const char *)v->grid.list[i]; /* 96 bytes */
-    TS_PREFETCH(l);
-    TS_PREFETCH(l + 64);
-    TS_PREFETCH(l + sizeof v->grid.list[i] - 1);
+    ts_prefetch(l);
+    ts_prefetch(l + 64);
+    ts_prefetch(l + sizeof v->grid.list[i] - 1);
 }
 
 TS_INLINE void ahead_vertex_move(const ts_vesicle *v, int32_t i)
@@ -1117,17 +1118,17 @@ TS_INLINE void ahead_vertex_move(const ts_vesicle *v, int32_t i)
     for (int j = 0; j < n; j++) {
         const int32_t t = m->star[i][j], k = m->ring[i][j];
         const char *f = (const char *)&v->tfix[t]; /* 128 bytes on a 64-byte boundary */
-        TS_PREFETCH(f);
-        TS_PREFETCH(f + 64);
-        TS_PREFETCH(m->tri[t]);
-        TS_PREFETCH(&v->tvol[t]);
-        TS_PREFETCH(&v->tarea[t]);
-        TS_PREFETCH(v->tbond[t]);
-        TS_PREFETCH(&v->vfix[k]); /* 64 bytes on a 64-byte boundary */
-        TS_PREFETCH(m->x[k]);
-        TS_PREFETCH(&v->ebend[k]);
-        TS_PREFETCH(&v->c0[k]);
-        TS_PREFETCH(&v->kappa[k]);
+        ts_prefetch(f);
+        ts_prefetch(f + 64);
+        ts_prefetch(m->tri[t]);
+        ts_prefetch(&v->tvol[t]);
+        ts_prefetch(&v->tarea[t]);
+        ts_prefetch(v->tbond[t]);
+        ts_prefetch(&v->vfix[k]); /* 64 bytes on a 64-byte boundary */
+        ts_prefetch(m->x[k]);
+        ts_prefetch(&v->ebend[k]);
+        ts_prefetch(&v->c0[k]);
+        ts_prefetch(&v->kappa[k]);
     }
 }
 
@@ -1139,7 +1140,7 @@ TS_INLINE void ahead_vertex_bonds(const ts_vesicle *v, int32_t i)
     const uint8_t *sc = v->scorner[i];
     for (int j = 0; j < v->m.nn[i]; j++) {
         const int32_t e = v->tbond[star[j]][sc[j]];
-        if (e >= 0) TS_PREFETCH(v->bquad[e]);
+        if (e >= 0) ts_prefetch(v->bquad[e]);
     }
 }
 

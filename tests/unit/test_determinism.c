@@ -30,7 +30,7 @@ static uint64_t state_hash(const ts_vesicle *v)
 }
 
 /* The state hash after the sweeps. ahead: -1 leaves v->look_ahead as ts_vesicle_create set it, 0 or 1
- * forces the flips' look-ahead; more (if not NULL): the hash also of the counters and the generator. */
+ * forces the look-ahead; more (if not NULL): the hash also of the counters and the generator. */
 static uint64_t run_ahead(uint64_t seed, int sweeps, double f, int ahead, uint64_t *more)
 {
     ts_params p;
@@ -71,8 +71,8 @@ static void same_seed_same_bits(void)
     CHECK(run(7, 0, 1.0) != run(8, 0, 1.0)); /* placement depends on the seed (FIX D1) */
 }
 
-/* The flips' look-ahead (prefetches, moves.c) is off at this size; forced on, it must change nothing:
- * same states, counters and generator state after the sweeps. */
+/* The look-ahead of the vertex moves and flips (prefetches, moves.c) is off at this size; forced on,
+ * it must change nothing: same states, counters and generator state after the sweeps. */
 static void look_ahead_changes_nothing(void)
 {
     const struct {
@@ -95,7 +95,8 @@ static void look_ahead_changes_nothing(void)
         ts_rng *rng = ts_rng_create(1);
         ts_vesicle v;
         CHECK(rng && ts_vesicle_create(&v, &p, rng) == 0);
-        CHECK_MSG(v.look_ahead == (v.m.nv >= TS_LOOK_AHEAD_MIN_NV), "N = %d: look_ahead %d", (int)v.m.nv, v.look_ahead);
+        CHECK_MSG(v.look_ahead == (v.m.nv >= TS_LOOK_AHEAD_MIN_NV), "N = %d: look_ahead %d", (int)v.m.nv,
+                  v.look_ahead);
         CHECK(v.look_ahead == (ns == 49));
         ts_vesicle_free(&v);
         ts_rng_destroy(rng);

@@ -59,7 +59,7 @@ static void peek_is_the_future(void)
     ts_rng *r = ts_rng_create(3), *t = ts_rng_create(3);
     CHECK(r && t);
     if (!r || !t) return;
-    long bad = 0, declined = 0, wrongly_declined = 0;
+    long bad = 0, declined = 0, out_of_range = 0;
     for (int k = 0; k < 3000; k++) { /* about five blocks, every offset of mti */
         const int d = (k * 7) % 480;
         uint32_t w = 0;
@@ -68,15 +68,15 @@ static void peek_is_the_future(void)
             CHECK(ts_rng_set_state(t, ts_rng_state(r), ts_rng_state_size(r)) == 0);
             for (int j = 0; j < d; j++) ts_rng_word(t);
             bad += ts_rng_word(t) != w;
-            wrongly_declined += d >= room; /* counted as an error below: it answered beyond its range */
+            out_of_range += d >= room; /* it answered beyond what it can know */
         } else {
             declined++;
-            wrongly_declined += d < room;
+            out_of_range += d < room; /* it declined what it can know */
         }
         ts_rng_word(r);
     }
     CHECK_MSG(bad == 0, "%ld peeked words differ from the draws", bad);
-    CHECK_MSG(wrongly_declined == 0, "%ld peeks answered or declined against their range", wrongly_declined);
+    CHECK_MSG(out_of_range == 0, "%ld peeks answered or declined against their range", out_of_range);
     CHECK(declined > 0);
     ts_rng_destroy(r);
     ts_rng_destroy(t);
