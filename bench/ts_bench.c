@@ -264,7 +264,7 @@ static int run_case(const options *o, const scenario *sc, int nshell, FILE *out)
     for (int r = 0; r < reps; r++) {
         double t0 = now_s();
         if (o->phases)
-            for (long s = 0; s < sweeps; s++) { /* ts_sweep, with a clock read between its two loops */
+            for (long s = 0; s < sweeps; s++) { /* ts_sweep (keep in step), a clock read between its loops */
                 const double a = now_s();
                 ts_move_vertices(&v, rng);
                 const double b = now_s();
