@@ -741,7 +741,8 @@ TS_INLINE ts_move_result flip_eval_cotan(ts_vesicle *v, int32_t b, const int32_t
             star_fix_replace(&S[q], &v->tfix[tl[e]], v->tafix[tl[e]], corner_or_none(told[e], u), &fn[e], afn[e],
                              corner_or_none(tnew[e], u), angles_on);
         ts_geom_vertex_eval(&S[q], angles_on, &g[q]);
-        eb[q] = ts_energy_bending_of(v, u, g[q].area, g[q].curv, angles_on ? g[q].gauss : v->gauss[u]);
+        /* without angles the Gaussian term is off and its argument unused */
+        eb[q] = ts_energy_bending_of(v, u, g[q].area, g[q].curv, angles_on ? g[q].gauss : 0.0);
         dE += eb[q] - v->ebend[u];
     }
     const double ebind_new = ts_energy_binding(v, km, kp);
@@ -991,7 +992,7 @@ TS_INLINE void ahead_vertex(const ts_vesicle *v, int32_t w)
     prefetch_span(v->normal[w], sizeof v->normal[w]);
     ts_prefetch(&v->area[w]);
     ts_prefetch(&v->curv[w]);
-    ts_prefetch(&v->gauss[w]);
+    if (ts_geom_needs_angles(v)) ts_prefetch(&v->gauss[w]);
     ts_prefetch(&v->ebend[w]);
     ts_prefetch(&v->kappa[w]);
     ts_prefetch(&v->c0[w]);
@@ -1006,10 +1007,14 @@ TS_INLINE void ahead_triangle(const ts_vesicle *v, int32_t t)
     ts_prefetch(f + sizeof v->tfix[t] - 1);
     prefetch_span(v->m.tri[t], sizeof v->m.tri[t]);
     prefetch_span(v->tbond[t], sizeof v->tbond[t]);
-    prefetch_span(v->tnormal[t], sizeof v->tnormal[t]);
     ts_prefetch(&v->tarea[t]);
     ts_prefetch(&v->tvol[t]);
-    ts_prefetch(&v->estretch[t]);
+    if (v->p.stretch_on) ts_prefetch(&v->estretch[t]);
+    if (ts_geom_needs_angles(v)) { /* the corner angles (curvature models 1 and 2) */
+        ts_prefetch(v->tafix[t]);
+        ts_prefetch(v->tangle[t]);
+    }
+    if (v->p.scheme != TS_SCHEME_COTAN) prefetch_span(v->tnormal[t], sizeof v->tnormal[t]);
 }
 
 /* The guess of the bond that attempt q + d draws: the quotient of ts_rng_uniform_int from the peeked
