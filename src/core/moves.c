@@ -504,6 +504,18 @@ static void ring_insert(ts_vesicle *v, int32_t u, int a, int32_t w, int32_t t1, 
     m->nn[u] = n + 1;
 }
 
+/* The rings and stars of a flip of bond (it, k) into (km, kp), reference §6.3: it and k lose each other,
+ * km and kp gain each other, the stars stay aligned with the rings (and their corners with them). j:
+ * position of k in the ring of it; lm = (it, km, k), lp = (it, k, kp) before the flip. */
+static void flip_rings(ts_vesicle *v, int32_t it, int32_t k, int32_t km, int32_t kp, int j, int32_t lm, int32_t lp)
+{
+    const ts_mesh *m = &v->m;
+    ring_remove(v, it, j, lp);
+    ring_remove(v, k, ts_mesh_ring_index(m, k, it), lm);
+    ring_insert(v, km, ts_mesh_ring_index(m, km, k), kp, lm, lp);
+    ring_insert(v, kp, ts_mesh_ring_index(m, kp, it), km, lp, lm);
+}
+
 /* The star corners of u after a flip whose two triangles are lm and lp: the other entries moved with
  * the star (ring_remove, ring_insert) and keep their values; these two are computed. The result is
  * ts_geom_star_corners's without reading every star triangle's corners (scattered lines). */
@@ -763,10 +775,7 @@ TS_INLINE ts_move_result flip_eval_cotan(ts_vesicle *v, int32_t b, const int32_t
     if (metropolis_reject(dE, rng, u_fixed)) return TS_REJ_METROPOLIS;
 
     /* accepted: topology (reference §6.3, stars aligned with rings), then the caches */
-    ring_remove(v, it, j, lp);
-    ring_remove(v, k, ts_mesh_ring_index(m, k, it), lm);
-    ring_insert(v, km, ts_mesh_ring_index(m, km, k), kp, lm, lp);
-    ring_insert(v, kp, ts_mesh_ring_index(m, kp, it), km, lp, lm);
+    flip_rings(v, it, k, km, kp, j, lm, lp);
     for (int e = 0; e < 2; e++) {
         const int32_t t = tl[e];
         memcpy(m->tri[t], tnew[e], sizeof tnew[e]);
@@ -870,10 +879,7 @@ TS_HOT static ts_move_result flip(ts_vesicle *v, int32_t b, ts_rng *rng, double 
     const double ebind_old = v->ebind[b];
 
     /* topology update (reference §6.3), keeping stars aligned with rings */
-    ring_remove(v, it, j, lp);
-    ring_remove(v, k, ts_mesh_ring_index(m, k, it), lm);
-    ring_insert(v, km, ts_mesh_ring_index(m, km, k), kp, lm, lp);
-    ring_insert(v, kp, ts_mesh_ring_index(m, kp, it), km, lp, lm);
+    flip_rings(v, it, k, km, kp, j, lm, lp);
     replace3(m->tri[lm], it, kp); /* (kp, km, k) */
     replace3(m->tri[lp], k, km);  /* (it, km, kp) */
 
