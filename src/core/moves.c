@@ -462,6 +462,52 @@ ts_move_result ts_move_vertex_by(ts_vesicle *v, int32_t i, const double dx[3], d
     return vertex_move(v, i, dx, NULL, u, info);
 }
 
+/* ---- prefetching ------------------------------------------------------------------------------ */
+
+/* The lines of an object of n bytes (n <= 64) at p: one or two. */
+TS_INLINE void prefetch_span(const void *p, size_t n)
+{
+    ts_prefetch(p);
+    ts_prefetch((const char *)p + n - 1);
+}
+
+TS_INLINE void ahead_vertex(const ts_vesicle *v, int32_t w)
+{
+    const ts_mesh *m = &v->m;
+    prefetch_span(m->x[w], sizeof m->x[w]);
+    ts_prefetch(&m->nn[w]);
+    prefetch_span(m->ring[w], sizeof m->ring[w]);
+    prefetch_span(m->star[w], sizeof m->star[w]);
+    prefetch_span(&v->vfix[w], sizeof v->vfix[w]);
+    prefetch_span(v->scorner[w], sizeof v->scorner[w]);
+    prefetch_span(v->normal[w], sizeof v->normal[w]);
+    ts_prefetch(&v->area[w]);
+    ts_prefetch(&v->curv[w]);
+    if (ts_geom_needs_angles(v)) ts_prefetch(&v->gauss[w]);
+    ts_prefetch(&v->ebend[w]);
+    ts_prefetch(&v->kappa[w]);
+    ts_prefetch(&v->c0[w]);
+    ts_prefetch(&v->type[w]);
+}
+
+TS_INLINE void ahead_triangle(const ts_vesicle *v, int32_t t)
+{
+    const char *f = (const char *)&v->tfix[t];
+    ts_prefetch(f);
+    ts_prefetch(f + 64);
+    ts_prefetch(f + sizeof v->tfix[t] - 1);
+    prefetch_span(v->m.tri[t], sizeof v->m.tri[t]);
+    prefetch_span(v->tbond[t], sizeof v->tbond[t]);
+    ts_prefetch(&v->tarea[t]);
+    ts_prefetch(&v->tvol[t]);
+    if (v->p.stretch_on) ts_prefetch(&v->estretch[t]);
+    if (ts_geom_needs_angles(v)) { /* the corner angles (curvature models 1 and 2) */
+        ts_prefetch(v->tafix[t]);
+        ts_prefetch(v->tangle[t]);
+    }
+    if (v->p.scheme != TS_SCHEME_COTAN) prefetch_span(v->tnormal[t], sizeof v->tnormal[t]);
+}
+
 /* ---- bond flip ---------------------------------------------------------------------------------- */
 
 /* Remove ring[u][pos]; the two star triangles on either side of it are replaced by merged. The star
@@ -744,19 +790,27 @@ TS_INLINE ts_move_result flip_eval_cotan(ts_vesicle *v, int32_t b, const int32_t
                                   afn[e]);
     double dE = ok ? 0.0 : NAN; /* a degenerate new triangle is rejected as non-finite */
     ts_star_fix S[4];
-    ts_vtx_geom g[4];
-    double eb[4];
     for (int q = 0; q < 4; q++) {
         const int32_t u = quad[q];
         S[q] = v->vfix[u];
         for (int e = 0; e < 2; e++)
             star_fix_replace(&S[q], &v->tfix[tl[e]], v->tafix[tl[e]], corner_or_none(told[e], u), &fn[e], afn[e],
                              corner_or_none(tnew[e], u), angles_on);
-        ts_geom_vertex_eval(&S[q], angles_on, &g[q]);
-        /* without angles the Gaussian term is off and its argument unused */
-        eb[q] = ts_energy_bending_of(v, u, g[q].area, g[q].curv, angles_on ? g[q].gauss : 0.0);
-        dE += eb[q] - v->ebend[u];
     }
+    /* The four vertices' geometry and bending energy: one batch of the vertex move's four-lane kernel
+     * (same operations, same bits), or one at a time with the Gaussian term. */
+    vtx_soa g;
+    if (!angles_on)
+        vertex_eval4(v, S, quad, 0, &g);
+    else
+        for (int q = 0; q < 4; q++) {
+            ts_vtx_geom gq;
+            ts_geom_vertex_eval(&S[q], true, &gq);
+            g.area[q] = gq.area, g.curv[q] = gq.curv, g.gauss[q] = gq.gauss;
+            for (int c = 0; c < 3; c++) g.normal[c][q] = gq.normal[c];
+            g.eb[q] = ts_energy_bending_of(v, quad[q], gq.area, gq.curv, gq.gauss);
+        }
+    for (int q = 0; q < 4; q++) dE += g.eb[q] - v->ebend[quad[q]];
     const double ebind_new = ts_energy_binding(v, km, kp);
     dE += ebind_new - v->ebind[b];
     double stretch[2] = {0.0, 0.0};
@@ -792,8 +846,11 @@ TS_INLINE ts_move_result flip_eval_cotan(ts_vesicle *v, int32_t b, const int32_t
         const int32_t u = quad[q];
         copy_star_fix(&v->vfix[u], &S[q]);
         flip_star_corners(v, u, lm, lp);
-        ts_geom_vertex_store(v, u, &g[q], angles_on);
-        v->ebend[u] = eb[q];
+        v->area[u] = g.area[q];
+        v->curv[u] = g.curv[q];
+        if (angles_on) v->gauss[u] = g.gauss[q];
+        for (int c = 0; c < 3; c++) v->normal[u][c] = g.normal[c][q];
+        v->ebend[u] = g.eb[q];
     }
     m->bond[b][0] = km;
     m->bond[b][1] = kp;
@@ -823,8 +880,17 @@ TS_HOT static ts_move_result flip(ts_vesicle *v, int32_t b, ts_rng *rng, double 
     const uint8_t st = v->bflip[b];
     r = ts_move_flip_cached(v, b);
     if (r != TS_MOVE_ACCEPTED) goto done;
-    const int32_t it = m->bond[b][0], k = m->bond[b][1];
-    int32_t wa = v->bquad[b][2], wb = v->bquad[b][3];
+    const int32_t *bq = v->bquad[b]; /* the bond's ends, as m->bond[b], and its opposite vertices */
+    const int32_t it = bq[0], k = bq[1];
+    int32_t wa = bq[2], wb = bq[3];
+    /* Most of the lines a flip reads are those of the quad's four vertices, and in program order it
+     * finds them one after another; ask for them all now (the look-ahead of large meshes has). */
+    if (!v->look_ahead && !(st & TS_FLIP_UNDEFINED)) {
+        ahead_vertex(v, it);
+        ahead_vertex(v, k);
+        ahead_vertex(v, wa);
+        ahead_vertex(v, wb);
+    }
     if (st & TS_FLIP_UNDEFINED) { /* inconsistent mesh: the tests from the ring, as the reference does */
         const int jj = ts_mesh_ring_index(m, it, k), nit = m->nn[it];
         wa = m->ring[it][jj > 0 ? jj - 1 : nit - 1];
@@ -978,50 +1044,6 @@ typedef struct flip_ring {
     int32_t bond[AHEAD_RING];
     int32_t tri[AHEAD_RING][2]; /* the bond's two triangles, found by the triangle stage, or -1 */
 } flip_ring;
-
-/* The lines of an object of n bytes (n <= 64) at p: one or two. */
-TS_INLINE void prefetch_span(const void *p, size_t n)
-{
-    ts_prefetch(p);
-    ts_prefetch((const char *)p + n - 1);
-}
-
-TS_INLINE void ahead_vertex(const ts_vesicle *v, int32_t w)
-{
-    const ts_mesh *m = &v->m;
-    prefetch_span(m->x[w], sizeof m->x[w]);
-    ts_prefetch(&m->nn[w]);
-    prefetch_span(m->ring[w], sizeof m->ring[w]);
-    prefetch_span(m->star[w], sizeof m->star[w]);
-    prefetch_span(&v->vfix[w], sizeof v->vfix[w]);
-    prefetch_span(v->scorner[w], sizeof v->scorner[w]);
-    prefetch_span(v->normal[w], sizeof v->normal[w]);
-    ts_prefetch(&v->area[w]);
-    ts_prefetch(&v->curv[w]);
-    if (ts_geom_needs_angles(v)) ts_prefetch(&v->gauss[w]);
-    ts_prefetch(&v->ebend[w]);
-    ts_prefetch(&v->kappa[w]);
-    ts_prefetch(&v->c0[w]);
-    ts_prefetch(&v->type[w]);
-}
-
-TS_INLINE void ahead_triangle(const ts_vesicle *v, int32_t t)
-{
-    const char *f = (const char *)&v->tfix[t];
-    ts_prefetch(f);
-    ts_prefetch(f + 64);
-    ts_prefetch(f + sizeof v->tfix[t] - 1);
-    prefetch_span(v->m.tri[t], sizeof v->m.tri[t]);
-    prefetch_span(v->tbond[t], sizeof v->tbond[t]);
-    ts_prefetch(&v->tarea[t]);
-    ts_prefetch(&v->tvol[t]);
-    if (v->p.stretch_on) ts_prefetch(&v->estretch[t]);
-    if (ts_geom_needs_angles(v)) { /* the corner angles (curvature models 1 and 2) */
-        ts_prefetch(v->tafix[t]);
-        ts_prefetch(v->tangle[t]);
-    }
-    if (v->p.scheme != TS_SCHEME_COTAN) prefetch_span(v->tnormal[t], sizeof v->tnormal[t]);
-}
 
 /* The guess of the bond that attempt q + d draws: the quotient of ts_rng_uniform_int from the peeked
  * word, up to rounding in the last place (one off at worst; harmless), or -1. */
