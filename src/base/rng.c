@@ -6,6 +6,12 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* The output words of the whole current block, from the state (after seeding or a restore). */
+static void temper_block(ts_rng *r)
+{
+    for (int k = 0; k < TS_MT_N; k++) r->out[k] = ts_mt_temper(r->s->mt[k]);
+}
+
 ts_rng *ts_rng_create(uint64_t seed)
 {
     /* The inline draws step GSL's state directly; refuse a GSL whose mt19937 state differs. */
@@ -21,6 +27,7 @@ ts_rng *ts_rng_create(uint64_t seed)
     gsl_rng_set(g, (unsigned long)(seed ^ (seed >> 32)));
     r->g = g;
     r->s = gsl_rng_state(g);
+    temper_block(r);
     return r;
 }
 
@@ -32,14 +39,17 @@ void ts_rng_destroy(ts_rng *r)
 }
 
 /* The loops read words at fixed distances ahead (and, in the second, 227 words behind), so GCC
- * vectorises them; the AVX2 clone does four words at a time. */
-TS_HOT void ts_rng_refill(ts_mt_state *s)
+ * vectorises them; the AVX2 clone does four words at a time. The tempering of the block's words is a
+ * loop of its own, vectorised too, so that a draw is a load (docs/performance.md, round 6). */
+TS_HOT void ts_rng_refill(ts_rng *r)
 {
+    ts_mt_state *s = r->s;
     unsigned long *mt = s->mt;
     int k = 0;
     for (; k < TS_MT_N - TS_MT_M; k++) mt[k] = ts_mt_twist(mt[k], mt[k + 1], mt[k + TS_MT_M]);
     for (; k < TS_MT_N - 1; k++) mt[k] = ts_mt_twist(mt[k], mt[k + 1], mt[k + TS_MT_M - TS_MT_N]);
     mt[TS_MT_N - 1] = ts_mt_twist(mt[TS_MT_N - 1], mt[0], mt[TS_MT_M - 1]);
+    for (k = 0; k < TS_MT_N; k++) r->out[k] = ts_mt_temper(mt[k]);
     s->mti = 0;
 }
 
@@ -53,5 +63,6 @@ int ts_rng_set_state(ts_rng *r, const void *state, size_t size)
 {
     if (size != ts_rng_state_size(r)) return -1;
     memcpy(r->s, state, size);
+    temper_block(r);
     return 0;
 }

@@ -25,14 +25,17 @@ typedef struct ts_mt_state {
 typedef struct ts_rng {
     ts_mt_state *s; /* points into the GSL generator's state */
     void *g;        /* the gsl_rng */
+    uint32_t out[TS_MT_N]; /* the block's output words, tempered all at once (vector code) when the block
+                            * is made: out[k] = ts_mt_temper(s->mt[k]) for k >= s->mti; derived from the
+                            * state, not part of it */
 } ts_rng;
 
 /* Create a generator seeded with seed (a seed of 0 is passed to GSL as is). NULL on allocation failure. */
 ts_rng *ts_rng_create(uint64_t seed);
 void ts_rng_destroy(ts_rng *r);
 
-/* Regenerate the 624 words (called when all have been used). */
-void ts_rng_refill(ts_mt_state *s);
+/* Regenerate the 624 words and their output words (called when all have been used). */
+void ts_rng_refill(ts_rng *r);
 
 /* MT19937's tempering of a state word into an output word. */
 static inline uint32_t ts_mt_temper(unsigned long w)
@@ -57,8 +60,8 @@ static inline unsigned long ts_mt_twist(unsigned long a, unsigned long b, unsign
 static inline uint32_t ts_rng_word(ts_rng *r)
 {
     ts_mt_state *s = r->s;
-    if (s->mti >= TS_MT_N) ts_rng_refill(s);
-    return ts_mt_temper(s->mt[s->mti++]);
+    if (s->mti >= TS_MT_N) ts_rng_refill(r);
+    return r->out[s->mti++];
 }
 
 /* The word that the d-th next call of ts_rng_word will return (d = 0: the next one), without drawing
@@ -71,7 +74,7 @@ static inline int ts_rng_peek(const ts_rng *r, int d, uint32_t *w)
     const ts_mt_state *s = r->s;
     int p = s->mti + d;
     if (p < TS_MT_N) {
-        *w = ts_mt_temper(s->mt[p]);
+        *w = r->out[p];
         return 1;
     }
     p -= TS_MT_N;
