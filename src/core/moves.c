@@ -10,8 +10,9 @@
  * undoes. Only for an active force are the trial normals put in place (and back on rejection); an
  * accepted move commits the buffers. The flip (cotangent scheme) does the same for its two triangles
  * and four vertices and changes the topology only when accepted (flip_eval_cotan). The sweep's loops
- * (ts_move_vertices, ts_move_flips) prefetch the moves ahead on large meshes. docs/performance.md has
- * the measurements. */
+ * (ts_move_vertices, ts_move_flips) prefetch the moves ahead on large meshes; on smaller ones a flip
+ * that passes its cached tests asks for its four vertices' rows when it starts. docs/performance.md
+ * has the measurements. */
 #include "moves.h"
 
 #include <math.h>
@@ -884,7 +885,8 @@ TS_HOT static ts_move_result flip(ts_vesicle *v, int32_t b, ts_rng *rng, double 
     const int32_t it = bq[0], k = bq[1];
     int32_t wa = bq[2], wb = bq[3];
     /* Most of the lines a flip reads are those of the quad's four vertices, and in program order it
-     * finds them one after another; ask for them all now (the look-ahead of large meshes has). */
+     * finds them one after another: ask for them all now (on large meshes the look-ahead's stages
+     * have asked already; docs/performance.md, round 6). */
     if (!v->look_ahead && !(st & TS_FLIP_UNDEFINED)) {
         ahead_vertex(v, it);
         ahead_vertex(v, k);
