@@ -925,6 +925,10 @@ TS_HOT static ts_move_result flip(ts_vesicle *v, int32_t b, ts_rng *rng, double 
     const int32_t km = m->ring[it][jm], kp = m->ring[it][jp];
     const int32_t lm = m->star[it][jm]; /* (it, km, k) */
     const int32_t lp = m->star[it][j];  /* (it, k, kp) */
+    if (!v->look_ahead) { /* and for the two triangles' rows, now that they are known */
+        ahead_triangle(v, lm);
+        ahead_triangle(v, lp);
+    }
     const int32_t quad[4] = {it, k, km, kp};
     if (p->scheme == TS_SCHEME_COTAN && !v->reference_moves) {
         r = flip_eval_cotan(v, b, quad, lm, lp, j, rng, u_fixed, info);
