@@ -472,6 +472,7 @@ TS_INLINE void prefetch_span(const void *p, size_t n)
     ts_prefetch((const char *)p + n - 1);
 }
 
+/* The rows of vertex w that a flip reads or writes (the flip itself, and the look-ahead's stages). */
 TS_INLINE void ahead_vertex(const ts_vesicle *v, int32_t w)
 {
     const ts_mesh *m = &v->m;
@@ -491,6 +492,7 @@ TS_INLINE void ahead_vertex(const ts_vesicle *v, int32_t w)
     ts_prefetch(&v->type[w]);
 }
 
+/* The rows of triangle t that a flip reads or writes. */
 TS_INLINE void ahead_triangle(const ts_vesicle *v, int32_t t)
 {
     const char *f = (const char *)&v->tfix[t];
