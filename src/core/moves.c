@@ -19,6 +19,7 @@
 #include <string.h>
 
 #include "energy.h"
+#include "force.h"
 #include "geometry.h"
 #include "rng.h"
 #include "schemes.h"
@@ -305,21 +306,27 @@ TS_HOT static ts_move_result vertex_eval_cotan(ts_vesicle *v, int32_t i, const d
     double dE = g.eb[0] - v->ebend[i];
     for (int q = 1; q <= nn; q++) dE += g.eb[q] - v->ebend[vid[q]];
 
-    /* The active force's direction reads the trial normals of i and its ring from v->normal
-     * (reference §5.4 step 7): put them in place for it, and back if the move is rejected. */
-    const bool force_on = ts_energy_force_on(v, i);
+    /* The active force's direction reads trial normals from v->normal (reference §5.4 step 7): that
+     * of i, and with Vicsek alignment those of the ring's vertices that the cluster search can visit
+     * (the vicsek bit; force.c). No model reads the other ring normals. Put the ones read in place,
+     * slots put[0 .. nput), and back if the move is rejected. */
+    int put[TS_MAX_VALENCE + 1], nput = 0;
     double nold[TS_MAX_VALENCE + 1][3];
-    if (force_on)
-        for (int q = 0; q <= nn; q++) {
-            double *nq = v->normal[vid[q]];
-            memcpy(nold[q], nq, sizeof nold[q]);
-            for (int k = 0; k < 3; k++) nq[k] = g.normal[k][q];
+    if (ts_energy_force_on(v, i)) {
+        put[nput++] = 0;
+        if (ts_force_vicsek_applies(v, i))
+            for (int q = 1; q <= nn; q++)
+                if (v->type[vid[q]] & TS_TYPE_VICSEK) put[nput++] = q;
+        for (int s = 0; s < nput; s++) {
+            double *nq = v->normal[vid[put[s]]];
+            memcpy(nold[s], nq, sizeof nold[s]);
+            for (int k = 0; k < 3; k++) nq[k] = g.normal[k][put[s]];
         }
+    }
     vertex_extra ex;
     ts_move_result r = vertex_decide(v, i, dx, xn, dV, dA, dS, dE, rng, u_fixed, info, &ex);
     if (r != TS_MOVE_ACCEPTED) {
-        if (force_on)
-            for (int q = 0; q <= nn; q++) memcpy(v->normal[vid[q]], nold[q], sizeof nold[q]);
+        for (int s = 0; s < nput; s++) memcpy(v->normal[vid[put[s]]], nold[s], sizeof nold[s]);
         return r;
     }
     /* accept: commit the trial triangles and vertices */
