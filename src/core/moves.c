@@ -195,6 +195,26 @@ TS_INLINE void vertex_eval4(const ts_vesicle *v, const ts_star_fix *S, const int
     ts_v4d_store(o->eb + q0, 0.5 * kappa * d * d * area);
 }
 
+/* Slot q one vertex at a time, with the Gaussian term (curvature models 1 and 2). */
+TS_INLINE void vertex_eval1(const ts_vesicle *v, const ts_star_fix *S, const int32_t *vid, int q, vtx_soa *o)
+{
+    ts_vtx_geom g;
+    ts_geom_vertex_eval(&S[q], true, &g);
+    o->area[q] = g.area, o->curv[q] = g.curv, o->gauss[q] = g.gauss;
+    for (int k = 0; k < 3; k++) o->normal[k][q] = g.normal[k];
+    o->eb[q] = ts_energy_bending_of(v, vid[q], g.area, g.curv, g.gauss);
+}
+
+/* Commit slot q's trial geometry and bending energy to vertex k's caches. */
+TS_INLINE void vertex_commit(ts_vesicle *v, int32_t k, const vtx_soa *g, int q, bool angles_on)
+{
+    v->area[k] = g->area[q];
+    v->curv[k] = g->curv[q];
+    if (angles_on) v->gauss[k] = g->gauss[q];
+    for (int c = 0; c < 3; c++) v->normal[k][c] = g->normal[c][q];
+    v->ebend[k] = g->eb[q];
+}
+
 /* A trial triangle too close to degenerate for the star sums (geometry.h): the energy change is
  * undefined, the move is rejected as non-finite. */
 static inline ts_move_result reject_degenerate(ts_move_info *info)
@@ -295,13 +315,8 @@ TS_HOT static ts_move_result vertex_eval_cotan(ts_vesicle *v, int32_t i, const d
         while ((q += 4) <= nn);
     } else {
         int q = 0;
-        do { /* with angles: one vertex at a time, Gaussian term included */
-            ts_vtx_geom gq;
-            ts_geom_vertex_eval(&S[q], true, &gq);
-            g.area[q] = gq.area, g.curv[q] = gq.curv, g.gauss[q] = gq.gauss;
-            for (int k = 0; k < 3; k++) g.normal[k][q] = gq.normal[k];
-            g.eb[q] = ts_energy_bending_of(v, vid[q], gq.area, gq.curv, gq.gauss);
-        } while (++q <= nn);
+        do vertex_eval1(v, S, vid, q, &g); /* with angles: one vertex at a time, Gaussian term included */
+        while (++q <= nn);
     }
     double dE = g.eb[0] - v->ebend[i];
     for (int q = 1; q <= nn; q++) dE += g.eb[q] - v->ebend[vid[q]];
@@ -344,11 +359,7 @@ TS_HOT static ts_move_result vertex_eval_cotan(ts_vesicle *v, int32_t i, const d
     for (int q = 0; q <= nn; q++) {
         const int32_t k = vid[q];
         copy_star_fix(&v->vfix[k], &S[q]);
-        v->area[k] = g.area[q];
-        v->curv[k] = g.curv[q];
-        if (angles_on) v->gauss[k] = g.gauss[q];
-        for (int c = 0; c < 3; c++) v->normal[k][c] = g.normal[c][q];
-        v->ebend[k] = g.eb[q];
+        vertex_commit(v, k, &g, q, angles_on);
     }
     vertex_accept(v, i, dV, dA, &ex);
     return TS_MOVE_ACCEPTED;
@@ -813,13 +824,7 @@ TS_INLINE ts_move_result flip_eval_cotan(ts_vesicle *v, int32_t b, const int32_t
     if (!angles_on)
         vertex_eval4(v, S, quad, 0, &g);
     else
-        for (int q = 0; q < 4; q++) {
-            ts_vtx_geom gq;
-            ts_geom_vertex_eval(&S[q], true, &gq);
-            g.area[q] = gq.area, g.curv[q] = gq.curv, g.gauss[q] = gq.gauss;
-            for (int c = 0; c < 3; c++) g.normal[c][q] = gq.normal[c];
-            g.eb[q] = ts_energy_bending_of(v, quad[q], gq.area, gq.curv, gq.gauss);
-        }
+        for (int q = 0; q < 4; q++) vertex_eval1(v, S, quad, q, &g);
     for (int q = 0; q < 4; q++) dE += g.eb[q] - v->ebend[quad[q]];
     const double ebind_new = ts_energy_binding(v, km, kp);
     dE += ebind_new - v->ebind[b];
@@ -856,11 +861,7 @@ TS_INLINE ts_move_result flip_eval_cotan(ts_vesicle *v, int32_t b, const int32_t
         const int32_t u = quad[q];
         copy_star_fix(&v->vfix[u], &S[q]);
         flip_star_corners(v, u, lm, lp);
-        v->area[u] = g.area[q];
-        v->curv[u] = g.curv[q];
-        if (angles_on) v->gauss[u] = g.gauss[q];
-        for (int c = 0; c < 3; c++) v->normal[u][c] = g.normal[c][q];
-        v->ebend[u] = g.eb[q];
+        vertex_commit(v, u, &g, q, angles_on);
     }
     m->bond[b][0] = km;
     m->bond[b][1] = kp;
