@@ -6,8 +6,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* The output words of the whole current block, from the state (after seeding or a restore). */
-static void temper_block(ts_rng *r)
+/* The output words of the whole current block, from the state (after a refill, seeding or a restore). */
+static inline void temper_block(ts_rng *r)
 {
     for (int k = 0; k < TS_MT_N; k++) r->out[k] = ts_mt_temper(r->s->mt[k]);
 }
@@ -49,7 +49,7 @@ TS_HOT void ts_rng_refill(ts_rng *r)
     for (; k < TS_MT_N - TS_MT_M; k++) mt[k] = ts_mt_twist(mt[k], mt[k + 1], mt[k + TS_MT_M]);
     for (; k < TS_MT_N - 1; k++) mt[k] = ts_mt_twist(mt[k], mt[k + 1], mt[k + TS_MT_M - TS_MT_N]);
     mt[TS_MT_N - 1] = ts_mt_twist(mt[TS_MT_N - 1], mt[0], mt[TS_MT_M - 1]);
-    for (k = 0; k < TS_MT_N; k++) r->out[k] = ts_mt_temper(mt[k]);
+    temper_block(r);
     s->mti = 0;
 }
 

@@ -11,8 +11,8 @@
  * accepted move commits the buffers. The flip (cotangent scheme) does the same for its two triangles
  * and four vertices and changes the topology only when accepted (flip_eval_cotan). The sweep's loops
  * (ts_move_vertices, ts_move_flips) prefetch the moves ahead on large meshes; on smaller ones a flip
- * that passes its cached tests asks for its four vertices' rows when it starts. docs/performance.md
- * has the measurements. */
+ * that passes its cached tests asks for the rows of its four vertices and two triangles as soon as it
+ * knows them. docs/performance.md has the measurements. */
 #include "moves.h"
 
 #include <math.h>
