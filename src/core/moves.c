@@ -1047,8 +1047,9 @@ ts_move_result ts_move_flip_u(ts_vesicle *v, int32_t b, double u, ts_move_info *
  * between only makes a guess one attempt early. A ring of guesses, AHEAD_BOND attempts deep, and five
  * stages, each reading only lines an earlier one requested: the bond's cached-test byte
  * (AHEAD_BOND); if the tests pass, its quad (AHEAD_TEST); the quad's vertex rows (AHEAD_VERTICES);
- * the two triangles (AHEAD_TRIANGLES); the quads of their other edges (AHEAD_EDGES). Prefetches
- * change nothing but timing: same draws, same bits (tests/unit/test_determinism.c). The stages cost
+ * the two triangles and the vertices across the quad's sides (AHEAD_TRIANGLES); the quads of the
+ * triangles' other edges (AHEAD_EDGES). Prefetches change nothing but timing: same draws, same bits
+ * (tests/unit/test_determinism.c). The stages cost
  * a few nanoseconds per attempt, more than they save while the state is served by the L3, so
  * ts_vesicle_refresh turns them on only from TS_LOOK_AHEAD_MIN_NV vertices (docs/performance.md,
  * round 5). */
@@ -1108,6 +1109,20 @@ TS_INLINE void ahead_step(const ts_vesicle *v, const ts_rng *rng, double inv, in
             ahead_triangle(v, t3[1]);
             ts_prefetch(&v->ebind[b3]);
             ts_prefetch(m->bond[b3]);
+            /* The vertices across the quad's four sides, whose valence and position the sides' new flip
+             * tests read when the flip is accepted (update_edge_caches): two places around it from k,
+             * and around k from it, in the rings the vertex stage requested. */
+            const int32_t k = quad[1], nk = m->nn[k];
+            const int jk = ts_mesh_ring_index(m, k, it);
+            if (jk >= 0) {
+                const int32_t *ri = m->ring[it], *rk = m->ring[k];
+                const int32_t far[4] = {ri[j >= 2 ? j - 2 : j - 2 + n], ri[j + 2 < n ? j + 2 : j + 2 - n],
+                                        rk[jk >= 2 ? jk - 2 : jk - 2 + nk], rk[jk + 2 < nk ? jk + 2 : jk + 2 - nk]};
+                for (int u = 0; u < 4; u++) {
+                    ts_prefetch(m->x[far[u]]);
+                    ts_prefetch(&m->nn[far[u]]);
+                }
+            }
         }
     }
     /* the quads of the four sides, which an accepted flip updates (update_edge_caches) */
