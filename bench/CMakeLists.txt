@@ -21,4 +21,8 @@ target_compile_definitions(ts_bench PRIVATE
 if(TS_BUILD_TESTS OR BUILD_TESTING)
   add_test(NAME bench.smoke COMMAND ts_bench --smoke)
   set_tests_properties(bench.smoke PROPERTIES LABELS "bench")
+  # the alternating mode: its row ends in the two settings' phase times and their ratio
+  add_test(NAME bench.smoke_ab COMMAND ts_bench --smoke --scenario passive --look-ahead ab)
+  set_tests_properties(bench.smoke_ab PROPERTIES LABELS "bench"
+                       PASS_REGULAR_EXPRESSION ",ab,[0-9.]+,[0-9.]+,[0-9.]+,[0-9.]+,[0-9.]+,[0-9.]+,[0-9.]+")
 endif()

@@ -37,6 +37,7 @@
 #endif
 
 #define MAX_REPS 64
+#define LOOK_AHEAD_AB 2
 
 #if defined(__clang__)
 #define COMPILER "clang " __clang_version__
@@ -196,7 +197,8 @@ typedef struct options {
     bool fork_cases;
     bool header;
     const char *csv;
-    int look_ahead;       /* -1: as ts_vesicle_refresh sets it (by size); 0 or 1: forced */
+    int look_ahead;       /* -1: as ts_vesicle_refresh sets it (by size); 0 or 1: forced; LOOK_AHEAD_AB:
+                           * off and on in turn, sweep by sweep */
     bool phases;          /* time the vertex moves and the flips of each sweep apart */
 } options;
 
@@ -224,14 +226,15 @@ static void print_header(FILE *out)
                  "ns_per_vertex_sweep,vertex_acceptance,flip_acceptance");
     for (int r = 1; r < TS_REJ_COUNT; r++) fprintf(out, ",vertex_rej_%s", result_names[r]);
     for (int r = 1; r < TS_REJ_COUNT; r++) fprintf(out, ",flip_rej_%s", result_names[r]);
-    fprintf(out, ",peak_rss_kb,clock,compiler,flags,git_revision,kernels,look_ahead,vertex_ns,flip_ns\n");
+    fprintf(out, ",peak_rss_kb,clock,compiler,flags,git_revision,kernels,look_ahead,vertex_ns,flip_ns,"
+                 "vertex_ns_off,flip_ns_off,vertex_ns_on,flip_ns_on,on_over_off\n");
 }
 
-/* ts_center through ts_vesicle_refresh, then the --look-ahead choice. */
+/* ts_center through ts_vesicle_refresh, then the --look-ahead choice (ab: the timed loop sets it). */
 static int center(const options *o, ts_vesicle *v)
 {
     if (ts_center(v) != 0) return 1;
-    if (o->look_ahead >= 0) v->look_ahead = o->look_ahead;
+    if (o->look_ahead == 0 || o->look_ahead == 1) v->look_ahead = o->look_ahead;
     return 0;
 }
 
@@ -261,9 +264,25 @@ static int run_case(const options *o, const scenario *sc, int nshell, FILE *out)
     if (center(o, &v) != 0) return 1;
     memset(&v.count, 0, sizeof v.count);
     double rate[MAX_REPS], t_vertex = 0, t_flip = 0;
+    double ab_vertex[2] = {0, 0}, ab_flip[2] = {0, 0}; /* by look-ahead off, on */
+    const bool ab = o->look_ahead == LOOK_AHEAD_AB;
+    const long timed = ab ? 2 * sweeps : sweeps; /* sweeps per repetition */
     for (int r = 0; r < reps; r++) {
         double t0 = now_s();
-        if (o->phases)
+        if (ab)
+            /* off, on, on, off, off, on, ...: the machine's drifts cancel between the two, and the
+             * look-ahead changes nothing but timing, so both time the same trajectory */
+            for (long s = 0; s < timed; s++) {
+                const int on = (int)((s ^ (s >> 1)) & 1);
+                v.look_ahead = on;
+                const double a = now_s();
+                ts_move_vertices(&v, rng);
+                const double b = now_s();
+                ts_move_flips(&v, 3 * v.m.nv, rng);
+                ab_vertex[on] += b - a;
+                ab_flip[on] += now_s() - b;
+            }
+        else if (o->phases)
             for (long s = 0; s < sweeps; s++) { /* ts_sweep (keep in step), a clock read between its loops */
                 const double a = now_s();
                 ts_move_vertices(&v, rng);
@@ -275,7 +294,7 @@ static int run_case(const options *o, const scenario *sc, int nshell, FILE *out)
         else
             for (long s = 0; s < sweeps; s++) ts_sweep(&v, rng);
         double t1 = now_s();
-        rate[r] = (double)sweeps / (t1 - t0);
+        rate[r] = (double)timed / (t1 - t0);
         /* between repetitions, as the run loop does between outer iterations (not timed) */
         if (center(o, &v) != 0) return 1;
     }
@@ -288,18 +307,23 @@ static int run_case(const options *o, const scenario *sc, int nshell, FILE *out)
     double fa = c->flip_attempts ? 1.0 / (double)c->flip_attempts : 0.0;
     struct rusage ru;
     getrusage(RUSAGE_SELF, &ru);
-    fprintf(out, "%s,%d,%d,%ld,%d,%.2f,%.2f,%.2f,%.1f,%.5f,%.5f", sc->name, nshell, nv, sweeps, reps, median,
+    fprintf(out, "%s,%d,%d,%ld,%d,%.2f,%.2f,%.2f,%.1f,%.5f,%.5f", sc->name, nshell, nv, timed, reps, median,
             sorted[0], sorted[reps - 1], 1e9 / (median * nv), (double)c->vertex_result[TS_MOVE_ACCEPTED] * va,
             (double)c->flip_result[TS_MOVE_ACCEPTED] * fa);
     for (int r = 1; r < TS_REJ_COUNT; r++) fprintf(out, ",%.5f", (double)c->vertex_result[r] * va);
     for (int r = 1; r < TS_REJ_COUNT; r++) fprintf(out, ",%.5f", (double)c->flip_result[r] * fa);
-    fprintf(out, ",%ld,%s,\"%s\",\"%s %s\",%s,%s,%d", ru.ru_maxrss, bench_clock == CLOCK_MONOTONIC ? "wall" : "cpu",
-            COMPILER, TS_BENCH_BUILD_TYPE, TS_BENCH_FLAGS, TS_GIT_REVISION, ts_target_kernels(), v.look_ahead ? 1 : 0);
-    if (o->phases) {
+    fprintf(out, ",%ld,%s,\"%s\",\"%s %s\",%s,%s,", ru.ru_maxrss, bench_clock == CLOCK_MONOTONIC ? "wall" : "cpu",
+            COMPILER, TS_BENCH_BUILD_TYPE, TS_BENCH_FLAGS, TS_GIT_REVISION, ts_target_kernels());
+    if (ab) {
+        const double per = 1e9 / ((double)reps * (double)sweeps * nv); /* sweeps per setting */
+        fprintf(out, "ab,%.1f,%.1f,%.1f,%.1f,%.1f,%.1f,%.3f\n", 0.5 * (ab_vertex[0] + ab_vertex[1]) * per,
+                0.5 * (ab_flip[0] + ab_flip[1]) * per, ab_vertex[0] * per, ab_flip[0] * per, ab_vertex[1] * per,
+                ab_flip[1] * per, (ab_vertex[1] + ab_flip[1]) / (ab_vertex[0] + ab_flip[0]));
+    } else if (o->phases) {
         const double per = 1e9 / ((double)reps * (double)sweeps * nv);
-        fprintf(out, ",%.1f,%.1f\n", t_vertex * per, t_flip * per);
+        fprintf(out, "%d,%.1f,%.1f,,,,,\n", v.look_ahead ? 1 : 0, t_vertex * per, t_flip * per);
     } else
-        fprintf(out, ",,\n");
+        fprintf(out, "%d,,,,,,,\n", v.look_ahead ? 1 : 0);
     fflush(out);
     ts_vesicle_free(&v);
     ts_rng_destroy(rng);
@@ -345,8 +369,11 @@ static void usage(FILE *f)
             "  --no-header       do not print the CSV header\n"
             "  --wall            time with the wall clock (default: this thread's CPU time)\n"
             "  --csv FILE        append rows to FILE instead of standard output\n"
-            "  --look-ahead M    on, off or auto (default): the flips' prefetching look-ahead, which the\n"
-            "                    core turns on from %d vertices (column look_ahead)\n"
+            "  --look-ahead M    on, off or auto (default): the prefetching look-ahead of the vertex moves\n"
+            "                    and flips, which the core turns on from %d vertices (column look_ahead);\n"
+            "                    or ab: off and on in turn, sweep by sweep, on the same trajectory, each\n"
+            "                    setting timed by phase (columns vertex_ns_off ... on_over_off, the time\n"
+            "                    with it on over the time with it off); a repetition is then 2 S sweeps\n"
             "  --phases          also time the vertex moves and the flips of each sweep apart (columns\n"
             "                    vertex_ns, flip_ns: ns per vertex per sweep; two more clock reads a sweep)\n",
             MAX_REPS, TS_LOOK_AHEAD_MIN_NV);
@@ -374,8 +401,8 @@ int main(int argc, char **argv)
         else if (val && !strcmp(k, "--seed")) o.seed = strtoull(val, NULL, 10), a++;
         else if (val && !strcmp(k, "--csv")) o.csv = val, a++;
         else if (val && !strcmp(k, "--look-ahead") &&
-                 (!strcmp(val, "on") || !strcmp(val, "off") || !strcmp(val, "auto")))
-            o.look_ahead = !strcmp(val, "on") ? 1 : !strcmp(val, "off") ? 0 : -1, a++;
+                 (!strcmp(val, "on") || !strcmp(val, "off") || !strcmp(val, "auto") || !strcmp(val, "ab")))
+            o.look_ahead = !strcmp(val, "on") ? 1 : !strcmp(val, "off") ? 0 : !strcmp(val, "ab") ? LOOK_AHEAD_AB : -1, a++;
         else {
             fprintf(stderr, "ts_bench: unknown or incomplete option '%s'\n", k);
             usage(stderr);
