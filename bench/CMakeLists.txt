@@ -25,4 +25,9 @@ if(TS_BUILD_TESTS OR BUILD_TESTING)
   add_test(NAME bench.smoke_ab COMMAND ts_bench --smoke --scenario passive --look-ahead ab)
   set_tests_properties(bench.smoke_ab PROPERTIES LABELS "bench"
                        PASS_REGULAR_EXPRESSION ",ab,[0-9.]+,[0-9.]+,[0-9.]+,[0-9.]+,[0-9.]+,[0-9.]+,[0-9.]+")
+  # two meshes in turns: a row per repetition and one of medians
+  add_test(NAME bench.smoke_pair COMMAND ts_bench --scenario passive --nshell 4 --pair 3 --reps 3 --sweeps 4
+                                         --warmup 4)
+  set_tests_properties(bench.smoke_pair PROPERTIES LABELS "bench"
+                       PASS_REGULAR_EXPRESSION "passive,3,4,median,[0-9]+,4,[0-9.]+,[0-9.]+,[0-9.]+,")
 endif()

@@ -200,6 +200,7 @@ typedef struct options {
     int look_ahead;       /* -1: as ts_vesicle_refresh sets it (by size); 0 or 1: forced; LOOK_AHEAD_AB:
                            * off and on in turn, sweep by sweep */
     bool phases;          /* time the vertex moves and the flips of each sweep apart */
+    int pair;             /* > 0: run_pair with this second nshell */
 } options;
 
 /* The clock of the timed loops: by default the CPU time of this thread, so that a shared machine
@@ -238,8 +239,15 @@ static int center(const options *o, ts_vesicle *v)
     return 0;
 }
 
-/* Run one case and print its row. Returns 0 on success. */
-static int run_case(const options *o, const scenario *sc, int nshell, FILE *out)
+/* The sweeps per repetition of a case (--sweeps, or about 1e6 vertex attempts). */
+static long case_sweeps(const options *o, int32_t nv)
+{
+    return o->sweeps > 0 ? o->sweeps : (long)ceil(1e6 / nv);
+}
+
+/* A case's vesicle and generator after its warm-up and centring, counters cleared. Returns 0 on
+ * success. */
+static int prepare_case(const options *o, const scenario *sc, int nshell, ts_vesicle *v, ts_rng **rng)
 {
     ts_params p;
     ts_params_defaults(&p);
@@ -248,21 +256,30 @@ static int run_case(const options *o, const scenario *sc, int nshell, FILE *out)
     p.quiet = true;
     const int32_t nv = 5 * nshell * nshell + 2;
     sc->setup(&p, nv);
-    long sweeps = o->sweeps;
-    if (sweeps <= 0) sweeps = (long)ceil(1e6 / nv);
-    long warmup = o->warmup >= 0 ? o->warmup : (sweeps > 100 ? sweeps : 100);
-    int reps = o->reps;
-    ts_rng *rng = ts_rng_create(o->seed);
-    ts_vesicle v;
-    if (!rng || ts_vesicle_create(&v, &p, rng) != 0) {
+    const long sweeps = case_sweeps(o, nv);
+    const long warmup = o->warmup >= 0 ? o->warmup : (sweeps > 100 ? sweeps : 100);
+    *rng = ts_rng_create(o->seed);
+    if (!*rng || ts_vesicle_create(v, &p, *rng) != 0) {
         fprintf(stderr, "ts_bench: %s nshell %d: cannot create the vesicle\n", sc->name, nshell);
-        ts_rng_destroy(rng);
+        ts_rng_destroy(*rng);
         return 1;
     }
-    if (center(o, &v) != 0) return 1;
-    for (long s = 0; s < warmup; s++) ts_sweep(&v, rng);
-    if (center(o, &v) != 0) return 1;
-    memset(&v.count, 0, sizeof v.count);
+    if (center(o, v) != 0) return 1;
+    for (long s = 0; s < warmup; s++) ts_sweep(v, *rng);
+    if (center(o, v) != 0) return 1;
+    memset(&v->count, 0, sizeof v->count);
+    return 0;
+}
+
+/* Run one case and print its row. Returns 0 on success. */
+static int run_case(const options *o, const scenario *sc, int nshell, FILE *out)
+{
+    const int32_t nv = 5 * nshell * nshell + 2;
+    const long sweeps = case_sweeps(o, nv);
+    const int reps = o->reps;
+    ts_rng *rng;
+    ts_vesicle v;
+    if (prepare_case(o, sc, nshell, &v, &rng) != 0) return 1;
     double rate[MAX_REPS], t_vertex = 0, t_flip = 0;
     double ab_vertex[2] = {0, 0}, ab_flip[2] = {0, 0}; /* by look-ahead off, on */
     const bool ab = o->look_ahead == LOOK_AHEAD_AB;
@@ -330,6 +347,60 @@ static int run_case(const options *o, const scenario *sc, int nshell, FILE *out)
     return 0;
 }
 
+/* --pair: the case at nshell and at o->pair in one process, in turns of about the same number of
+ * vertex attempts (one repetition's sweeps of the larger mesh one by one, each next to a block of the
+ * smaller one's), the order swapped every other turn. Both see the machine's slow minutes alike, so
+ * the ratio of their costs per vertex per sweep (the flatness target) repeats where separate runs
+ * scatter. One row per repetition, then one of medians. Each vesicle has the warm-up of its own
+ * case, so the states are those of the ordinary rows. */
+static int run_pair(const options *o, const scenario *sc, int nshell, FILE *out)
+{
+    const int ns[2] = {nshell < o->pair ? nshell : o->pair, nshell < o->pair ? o->pair : nshell};
+    ts_vesicle v[2];
+    ts_rng *rng[2];
+    int32_t nv[2];
+    for (int k = 0; k < 2; k++) {
+        nv[k] = 5 * ns[k] * ns[k] + 2;
+        if (prepare_case(o, sc, ns[k], &v[k], &rng[k]) != 0) return 1;
+    }
+    const long turns = case_sweeps(o, nv[1]); /* sweeps of the larger mesh per repetition */
+    const long block = lround((double)nv[1] / nv[0]) > 0 ? lround((double)nv[1] / nv[0]) : 1;
+    double ratio[MAX_REPS], cost[2][MAX_REPS];
+    if (o->header)
+        fprintf(out, "scenario,nshell_small,nshell_large,rep,sweeps_small,sweeps_large,ns_per_vertex_sweep_small,"
+                     "ns_per_vertex_sweep_large,ratio,git_revision\n");
+    for (int r = 0; r < o->reps; r++) {
+        double t[2] = {0, 0};
+        for (long c = 0; c < turns; c++)
+            for (int h = 0; h < 2; h++) {
+                const int k = (int)(((c ^ (c >> 1)) & 1) ^ h);
+                const long n = k ? 1 : block;
+                const double a = now_s();
+                for (long s = 0; s < n; s++) ts_sweep(&v[k], rng[k]);
+                t[k] += now_s() - a;
+            }
+        for (int k = 0; k < 2; k++) cost[k][r] = 1e9 * t[k] / ((double)(k ? turns : turns * block) * nv[k]);
+        ratio[r] = cost[1][r] / cost[0][r];
+        fprintf(out, "%s,%d,%d,%d,%ld,%ld,%.1f,%.1f,%.3f,%s\n", sc->name, ns[0], ns[1], r + 1, turns * block, turns,
+                cost[0][r], cost[1][r], ratio[r], TS_GIT_REVISION);
+        for (int k = 0; k < 2; k++)
+            if (center(o, &v[k]) != 0) return 1;
+    }
+    for (int k = 0; k < 2; k++) qsort(cost[k], (size_t)o->reps, sizeof(double), cmp_double);
+    qsort(ratio, (size_t)o->reps, sizeof(double), cmp_double);
+    const int m = o->reps / 2, even = o->reps % 2 == 0;
+#define MEDIAN(a) (even ? 0.5 * ((a)[m - 1] + (a)[m]) : (a)[m])
+    fprintf(out, "%s,%d,%d,median,%ld,%ld,%.1f,%.1f,%.3f,%s\n", sc->name, ns[0], ns[1], turns * block, turns,
+            MEDIAN(cost[0]), MEDIAN(cost[1]), MEDIAN(ratio), TS_GIT_REVISION);
+#undef MEDIAN
+    fflush(out);
+    for (int k = 0; k < 2; k++) {
+        ts_vesicle_free(&v[k]);
+        ts_rng_destroy(rng[k]);
+    }
+    return 0;
+}
+
 /* Run a case in a child process (its own peak RSS), or in this one. */
 static int dispatch(const options *o, const scenario *sc, int nshell, FILE *out)
 {
@@ -375,13 +446,16 @@ static void usage(FILE *f)
             "                    setting timed by phase (columns vertex_ns_off ... on_over_off, the time\n"
             "                    with it on over the time with it off); a repetition is then 2 S sweeps\n"
             "  --phases          also time the vertex moves and the flips of each sweep apart (columns\n"
-            "                    vertex_ns, flip_ns: ns per vertex per sweep; two more clock reads a sweep)\n",
+            "                    vertex_ns, flip_ns: ns per vertex per sweep; two more clock reads a sweep)\n"
+            "  --pair N2         one scenario at --nshell and at N2 in one process, in turns of equal\n"
+            "                    vertex attempts: their costs per vertex per sweep and the ratio (the\n"
+            "                    flatness target), a row per repetition and one of medians; own columns\n",
             MAX_REPS, TS_LOOK_AHEAD_MIN_NV);
 }
 
 int main(int argc, char **argv)
 {
-    options o = {NULL, 0, 5, 0, -1, 1, false, true, true, NULL, -1, false};
+    options o = {NULL, 0, 5, 0, -1, 1, false, true, true, NULL, -1, false, 0};
     for (int a = 1; a < argc; a++) {
         const char *k = argv[a];
         const char *val = a + 1 < argc ? argv[a + 1] : NULL;
@@ -400,6 +474,7 @@ int main(int argc, char **argv)
         else if (val && !strcmp(k, "--warmup")) o.warmup = atol(val), a++;
         else if (val && !strcmp(k, "--seed")) o.seed = strtoull(val, NULL, 10), a++;
         else if (val && !strcmp(k, "--csv")) o.csv = val, a++;
+        else if (val && !strcmp(k, "--pair")) o.pair = atoi(val), a++;
         else if (val && !strcmp(k, "--look-ahead") &&
                  (!strcmp(val, "on") || !strcmp(val, "off") || !strcmp(val, "auto") || !strcmp(val, "ab")))
             o.look_ahead = !strcmp(val, "on") ? 1 : !strcmp(val, "off") ? 0 : !strcmp(val, "ab") ? LOOK_AHEAD_AB : -1, a++;
@@ -440,6 +515,18 @@ int main(int argc, char **argv)
             fprintf(stderr, "ts_bench: cannot open %s: %s\n", o.csv, strerror(errno));
             return 1;
         }
+    }
+    if (o.pair) {
+        if (o.pair < 1 || o.nshell < 1 || o.pair == o.nshell || nsc != 1) {
+            fprintf(stderr, "ts_bench: --pair N2 needs --nshell N (N != N2, both >= 1) and one --scenario\n");
+            if (out != stdout) fclose(out);
+            return 2;
+        }
+        int rc = 0;
+        for (int s = 0; s < NSCENARIOS; s++)
+            if (selected(o.scenario, s)) rc = run_pair(&o, &scenarios[s].sc, o.nshell, out);
+        if (out != stdout) fclose(out);
+        return rc ? 1 : 0;
     }
     if (o.header) print_header(out);
     static const int sizes[] = {10, 20, 30, 100};
