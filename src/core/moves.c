@@ -895,13 +895,16 @@ TS_HOT static ts_move_result flip(ts_vesicle *v, int32_t b, ts_rng *rng, double 
     const int32_t it = bq[0], k = bq[1];
     int32_t wa = bq[2], wb = bq[3];
     /* Most of the lines a flip reads are those of the quad's four vertices, and in program order it
-     * finds them one after another: ask for them all now (on large meshes the look-ahead's stages
-     * have asked already; docs/performance.md, round 6). */
+     * finds them one after another: ask for them all now, and for the bond's binding energy and row
+     * (on large meshes the look-ahead's stages have asked already; docs/performance.md, rounds 6
+     * and 7). */
     if (!v->look_ahead && !(st & TS_FLIP_UNDEFINED)) {
         ahead_vertex(v, it);
         ahead_vertex(v, k);
         ahead_vertex(v, wa);
         ahead_vertex(v, wb);
+        ts_prefetch(&v->ebind[b]);
+        ts_prefetch(m->bond[b]);
     }
     if (st & TS_FLIP_UNDEFINED) { /* inconsistent mesh: the tests from the ring, as the reference does */
         const int jj = ts_mesh_ring_index(m, it, k), nit = m->nn[it];
