@@ -29,5 +29,5 @@ if(TS_BUILD_TESTS OR BUILD_TESTING)
   add_test(NAME bench.smoke_pair COMMAND ts_bench --scenario passive --nshell 4 --pair 3 --reps 3 --sweeps 4
                                          --warmup 4)
   set_tests_properties(bench.smoke_pair PROPERTIES LABELS "bench"
-                       PASS_REGULAR_EXPRESSION "passive,3,4,median,[0-9]+,4,[0-9.]+,[0-9.]+,[0-9.]+,")
+                       PASS_REGULAR_EXPRESSION "passive,3,4,median,[0-9]+,4(,[0-9.]+)+,[0-9a-f]")
 endif()

@@ -365,34 +365,57 @@ static int run_pair(const options *o, const scenario *sc, int nshell, FILE *out)
     }
     const long turns = case_sweeps(o, nv[1]); /* sweeps of the larger mesh per repetition */
     const long block = lround((double)nv[1] / nv[0]) > 0 ? lround((double)nv[1] / nv[0]) : 1;
-    double ratio[MAX_REPS], cost[2][MAX_REPS];
+    /* by repetition: cost per vertex per sweep, its vertex and flip phases, and the fraction of flip
+     * attempts that went past the cached tests (the flips that cost) */
+    double ratio[MAX_REPS], cost[2][MAX_REPS], phase[2][2][MAX_REPS], eval[2][MAX_REPS];
     if (o->header)
         fprintf(out, "scenario,nshell_small,nshell_large,rep,sweeps_small,sweeps_large,ns_per_vertex_sweep_small,"
-                     "ns_per_vertex_sweep_large,ratio,git_revision\n");
+                     "ns_per_vertex_sweep_large,ratio,vertex_ns_small,flip_ns_small,vertex_ns_large,flip_ns_large,"
+                     "flips_evaluated_small,flips_evaluated_large,git_revision\n");
     for (int r = 0; r < o->reps; r++) {
-        double t[2] = {0, 0};
+        double t[2][2] = {{0, 0}, {0, 0}}; /* [mesh][phase] */
+        for (int k = 0; k < 2; k++) memset(&v[k].count, 0, sizeof v[k].count);
         for (long c = 0; c < turns; c++)
             for (int h = 0; h < 2; h++) {
                 const int k = (int)(((c ^ (c >> 1)) & 1) ^ h);
                 const long n = k ? 1 : block;
-                const double a = now_s();
-                for (long s = 0; s < n; s++) ts_sweep(&v[k], rng[k]);
-                t[k] += now_s() - a;
+                for (long s = 0; s < n; s++) { /* ts_sweep, a clock read between its loops */
+                    const double a = now_s();
+                    ts_move_vertices(&v[k], rng[k]);
+                    const double b = now_s();
+                    ts_move_flips(&v[k], 3 * v[k].m.nv, rng[k]);
+                    t[k][0] += b - a;
+                    t[k][1] += now_s() - b;
+                }
             }
-        for (int k = 0; k < 2; k++) cost[k][r] = 1e9 * t[k] / ((double)(k ? turns : turns * block) * nv[k]);
+        for (int k = 0; k < 2; k++) {
+            const double per = 1e9 / ((double)(k ? turns : turns * block) * nv[k]);
+            const ts_counters *cn = &v[k].count;
+            phase[k][0][r] = t[k][0] * per;
+            phase[k][1][r] = t[k][1] * per;
+            cost[k][r] = phase[k][0][r] + phase[k][1][r];
+            eval[k][r] = cn->flip_attempts ? 1.0 - (double)(cn->flip_result[TS_REJ_BOND_LENGTH] +
+                                                           cn->flip_result[TS_REJ_VALENCE]) / (double)cn->flip_attempts
+                                           : 0.0;
+        }
         ratio[r] = cost[1][r] / cost[0][r];
-        fprintf(out, "%s,%d,%d,%d,%ld,%ld,%.1f,%.1f,%.3f,%s\n", sc->name, ns[0], ns[1], r + 1, turns * block, turns,
-                cost[0][r], cost[1][r], ratio[r], TS_GIT_REVISION);
+        fprintf(out, "%s,%d,%d,%d,%ld,%ld,%.1f,%.1f,%.3f,%.1f,%.1f,%.1f,%.1f,%.5f,%.5f,%s\n", sc->name, ns[0], ns[1],
+                r + 1, turns * block, turns, cost[0][r], cost[1][r], ratio[r], phase[0][0][r], phase[0][1][r],
+                phase[1][0][r], phase[1][1][r], eval[0][r], eval[1][r], TS_GIT_REVISION);
         for (int k = 0; k < 2; k++)
             if (center(o, &v[k]) != 0) return 1;
     }
-    for (int k = 0; k < 2; k++) qsort(cost[k], (size_t)o->reps, sizeof(double), cmp_double);
-    qsort(ratio, (size_t)o->reps, sizeof(double), cmp_double);
-    const int m = o->reps / 2, even = o->reps % 2 == 0;
-#define MEDIAN(a) (even ? 0.5 * ((a)[m - 1] + (a)[m]) : (a)[m])
-    fprintf(out, "%s,%d,%d,median,%ld,%ld,%.1f,%.1f,%.3f,%s\n", sc->name, ns[0], ns[1], turns * block, turns,
-            MEDIAN(cost[0]), MEDIAN(cost[1]), MEDIAN(ratio), TS_GIT_REVISION);
-#undef MEDIAN
+    /* medians, each column on its own */
+    double *cols[] = {cost[0], cost[1], ratio, phase[0][0], phase[0][1], phase[1][0], phase[1][1], eval[0], eval[1]};
+    double med[9];
+    for (int c = 0; c < 9; c++) {
+        qsort(cols[c], (size_t)o->reps, sizeof(double), cmp_double);
+        const int m = o->reps / 2;
+        med[c] = o->reps % 2 ? cols[c][m] : 0.5 * (cols[c][m - 1] + cols[c][m]);
+    }
+    fprintf(out, "%s,%d,%d,median,%ld,%ld,%.1f,%.1f,%.3f,%.1f,%.1f,%.1f,%.1f,%.5f,%.5f,%s\n", sc->name, ns[0], ns[1],
+            turns * block, turns, med[0], med[1], med[2], med[3], med[4], med[5], med[6], med[7], med[8],
+            TS_GIT_REVISION);
     fflush(out);
     for (int k = 0; k < 2; k++) {
         ts_vesicle_free(&v[k]);
