@@ -1197,6 +1197,12 @@ TS_INLINE void ahead_vertex_move(const ts_vesicle *v, int32_t i)
         ts_prefetch(&v->c0[k]);
         ts_prefetch(&v->kappa[k]);
     }
+    /* an active vertex's force and accepted force direction, which lie in rows the hardware does not
+     * follow when only some vertices read them (docs/performance.md, round 7) */
+    if (v->type[i] & TS_TYPE_ACTIVE) {
+        ts_prefetch(&v->f[i]);
+        prefetch_span(v->fdir[i], sizeof v->fdir[i]);
+    }
 }
 
 /* The quads of the bonds opposite i in its star, whose flip length tests an accepted move of i
