@@ -271,6 +271,18 @@ static int prepare_case(const options *o, const scenario *sc, int nshell, ts_ves
     return 0;
 }
 
+/* One sweep as ts_sweep runs it (keep in step), with a clock read between its loops: adds the time
+ * of its vertex moves to t[0] and of its flip attempts to t[1]. */
+static void timed_sweep(ts_vesicle *v, ts_rng *rng, double t[2])
+{
+    const double a = now_s();
+    ts_move_vertices(v, rng);
+    const double b = now_s();
+    ts_move_flips(v, 3 * v->m.nv, rng);
+    t[0] += b - a;
+    t[1] += now_s() - b;
+}
+
 /* Run one case and print its row. Returns 0 on success. */
 static int run_case(const options *o, const scenario *sc, int nshell, FILE *out)
 {
@@ -280,8 +292,8 @@ static int run_case(const options *o, const scenario *sc, int nshell, FILE *out)
     ts_rng *rng;
     ts_vesicle v;
     if (prepare_case(o, sc, nshell, &v, &rng) != 0) return 1;
-    double rate[MAX_REPS], t_vertex = 0, t_flip = 0;
-    double ab_vertex[2] = {0, 0}, ab_flip[2] = {0, 0}; /* by look-ahead off, on */
+    double rate[MAX_REPS], t_phase[2] = {0, 0};  /* vertex moves, flips */
+    double t_ab[2][2] = {{0, 0}, {0, 0}};         /* by look-ahead off, on */
     const bool ab = o->look_ahead == LOOK_AHEAD_AB;
     const long timed = ab ? 2 * sweeps : sweeps; /* sweeps per repetition */
     for (int r = 0; r < reps; r++) {
@@ -292,22 +304,10 @@ static int run_case(const options *o, const scenario *sc, int nshell, FILE *out)
             for (long s = 0; s < timed; s++) {
                 const int on = (int)((s ^ (s >> 1)) & 1);
                 v.look_ahead = on;
-                const double a = now_s();
-                ts_move_vertices(&v, rng);
-                const double b = now_s();
-                ts_move_flips(&v, 3 * v.m.nv, rng);
-                ab_vertex[on] += b - a;
-                ab_flip[on] += now_s() - b;
+                timed_sweep(&v, rng, t_ab[on]);
             }
         else if (o->phases)
-            for (long s = 0; s < sweeps; s++) { /* ts_sweep (keep in step), a clock read between its loops */
-                const double a = now_s();
-                ts_move_vertices(&v, rng);
-                const double b = now_s();
-                ts_move_flips(&v, 3 * v.m.nv, rng);
-                t_vertex += b - a;
-                t_flip += now_s() - b;
-            }
+            for (long s = 0; s < sweeps; s++) timed_sweep(&v, rng, t_phase);
         else
             for (long s = 0; s < sweeps; s++) ts_sweep(&v, rng);
         double t1 = now_s();
@@ -333,12 +333,12 @@ static int run_case(const options *o, const scenario *sc, int nshell, FILE *out)
             COMPILER, TS_BENCH_BUILD_TYPE, TS_BENCH_FLAGS, TS_GIT_REVISION, ts_target_kernels());
     if (ab) {
         const double per = 1e9 / ((double)reps * (double)sweeps * nv); /* sweeps per setting */
-        fprintf(out, "ab,%.1f,%.1f,%.1f,%.1f,%.1f,%.1f,%.3f\n", 0.5 * (ab_vertex[0] + ab_vertex[1]) * per,
-                0.5 * (ab_flip[0] + ab_flip[1]) * per, ab_vertex[0] * per, ab_flip[0] * per, ab_vertex[1] * per,
-                ab_flip[1] * per, (ab_vertex[1] + ab_flip[1]) / (ab_vertex[0] + ab_flip[0]));
+        fprintf(out, "ab,%.1f,%.1f,%.1f,%.1f,%.1f,%.1f,%.3f\n", 0.5 * (t_ab[0][0] + t_ab[1][0]) * per,
+                0.5 * (t_ab[0][1] + t_ab[1][1]) * per, t_ab[0][0] * per, t_ab[0][1] * per, t_ab[1][0] * per,
+                t_ab[1][1] * per, (t_ab[1][0] + t_ab[1][1]) / (t_ab[0][0] + t_ab[0][1]));
     } else if (o->phases) {
         const double per = 1e9 / ((double)reps * (double)sweeps * nv);
-        fprintf(out, "%d,%.1f,%.1f,,,,,\n", v.look_ahead ? 1 : 0, t_vertex * per, t_flip * per);
+        fprintf(out, "%d,%.1f,%.1f,,,,,\n", v.look_ahead ? 1 : 0, t_phase[0] * per, t_phase[1] * per);
     } else
         fprintf(out, "%d,,,,,,,\n", v.look_ahead ? 1 : 0);
     fflush(out);
@@ -361,7 +361,13 @@ static int run_pair(const options *o, const scenario *sc, int nshell, FILE *out)
     int32_t nv[2];
     for (int k = 0; k < 2; k++) {
         nv[k] = 5 * ns[k] * ns[k] + 2;
-        if (prepare_case(o, sc, ns[k], &v[k], &rng[k]) != 0) return 1;
+        if (prepare_case(o, sc, ns[k], &v[k], &rng[k]) != 0) {
+            if (k == 1) {
+                ts_vesicle_free(&v[0]);
+                ts_rng_destroy(rng[0]);
+            }
+            return 1;
+        }
     }
     const long turns = case_sweeps(o, nv[1]); /* sweeps of the larger mesh per repetition */
     const long block = lround((double)nv[1] / nv[0]) > 0 ? lround((double)nv[1] / nv[0]) : 1;
@@ -379,14 +385,7 @@ static int run_pair(const options *o, const scenario *sc, int nshell, FILE *out)
             for (int h = 0; h < 2; h++) {
                 const int k = (int)(((c ^ (c >> 1)) & 1) ^ h);
                 const long n = k ? 1 : block;
-                for (long s = 0; s < n; s++) { /* ts_sweep, a clock read between its loops */
-                    const double a = now_s();
-                    ts_move_vertices(&v[k], rng[k]);
-                    const double b = now_s();
-                    ts_move_flips(&v[k], 3 * v[k].m.nv, rng[k]);
-                    t[k][0] += b - a;
-                    t[k][1] += now_s() - b;
-                }
+                for (long s = 0; s < n; s++) timed_sweep(&v[k], rng[k], t[k]);
             }
         for (int k = 0; k < 2; k++) {
             const double per = 1e9 / ((double)(k ? turns : turns * block) * nv[k]);

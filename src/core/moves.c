@@ -11,8 +11,8 @@
  * accepted move commits the buffers. The flip (cotangent scheme) does the same for its two triangles
  * and four vertices and changes the topology only when accepted (flip_eval_cotan). The sweep's loops
  * (ts_move_vertices, ts_move_flips) prefetch the moves ahead on large meshes; on smaller ones a flip
- * that passes its cached tests asks for the rows of its four vertices and two triangles as soon as it
- * knows them. docs/performance.md has the measurements. */
+ * that passes its cached tests asks for the rows of its four vertices, its bond and its two triangles
+ * as soon as it knows them. docs/performance.md has the measurements. */
 #include "moves.h"
 
 #include <math.h>
@@ -1052,10 +1052,9 @@ ts_move_result ts_move_flip_u(ts_vesicle *v, int32_t b, double u, ts_move_info *
  * (AHEAD_BOND); if the tests pass, its quad (AHEAD_TEST); the quad's vertex rows (AHEAD_VERTICES);
  * the two triangles and the vertices across the quad's sides (AHEAD_TRIANGLES); the quads of the
  * triangles' other edges (AHEAD_EDGES). Prefetches change nothing but timing: same draws, same bits
- * (tests/unit/test_determinism.c). The stages cost
- * a few nanoseconds per attempt, more than they save while the state is served by the L3, so
- * ts_vesicle_refresh turns them on only from TS_LOOK_AHEAD_MIN_NV vertices (docs/performance.md,
- * round 5). */
+ * (tests/unit/test_determinism.c). The stages cost a few nanoseconds per attempt, more than they
+ * save while the state is served by the L3, so ts_vesicle_refresh turns them on only from
+ * TS_LOOK_AHEAD_MIN_NV vertices (docs/performance.md, rounds 5 and 7). */
 enum { AHEAD_RING = 64, AHEAD_BOND = 40, AHEAD_TEST = 28, AHEAD_VERTICES = 16, AHEAD_TRIANGLES = 6, AHEAD_EDGES = 2 };
 
 /* The bonds that the attempts q + 1 .. q + AHEAD_BOND will draw (as far as known), by attempt modulo
