@@ -67,7 +67,7 @@ static void mesh_quality(const ts_vesicle *v, fm_row *r, double *wsum)
     for (int32_t b = 0; b < nb; b++) neg += !(wsum[b] >= 0);
     double vmin = INFINITY;
     for (int32_t i = 0; i < v->m.nv; i++)
-        if (!(v->area[i] >= vmin)) vmin = v->area[i];
+        if (!(v->vr[i].area >= vmin)) vmin = v->vr[i].area;
     r->obtuse = (double)obtuse / nt;
     r->negcot = (double)neg / nb;
     r->min_area = vmin;
@@ -136,7 +136,7 @@ static int run_point(const fm_point *pt, ts_scheme scheme, int nshell, long swee
     ts_val_project_sphere(&v, R);
     ts_vesicle_refresh(&v);
     r->folded = (int)ts_val_folded_triangles(&v);
-    for (int32_t i = 0; i < v.m.nv; i++) v.c0[i] = 0.0, v.kappa[i] = pt->kappa;
+    for (int32_t i = 0; i < v.m.nv; i++) v.vr[i].c0 = 0.0, v.vr[i].kappa = pt->kappa;
     ts_energy_full(&v, &e);
     r->energy_err = e.bending / (8 * PI * pt->kappa) - 1;
     free(wsum);

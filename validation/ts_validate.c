@@ -285,25 +285,25 @@ typedef struct sphere_row {
 static void sphere_errors(ts_vesicle *v, double R, sphere_row *r)
 {
     ts_energy e;
-    const double kappa = v->kappa[0];
-    for (int32_t i = 0; i < v->m.nv; i++) v->c0[i] = 0.0;
+    const double kappa = v->vr[0].kappa;
+    for (int32_t i = 0; i < v->m.nv; i++) v->vr[i].c0 = 0.0;
     ts_energy_full(v, &e);
     r->area = v->total_area / (4 * PI * R * R) - 1;
     r->volume = v->volume / (4 * PI * R * R * R / 3) - 1;
     r->energy = e.bending / (8 * PI * kappa) - 1;
     double hmax = 0, hsq = 0;
     for (int32_t i = 0; i < v->m.nv; i++) {
-        double d = fabs(v->curv[i] / (2 * v->area[i]) * R - 1);
+        double d = fabs(v->vr[i].curv / (2 * v->vr[i].area) * R - 1);
         if (!(d <= hmax)) hmax = d;
         hsq += d * d;
     }
     r->hmax = hmax;
     r->hrms = sqrt(hsq / v->m.nv);
     const double c0 = 1.0 / R;
-    for (int32_t i = 0; i < v->m.nv; i++) v->c0[i] = c0;
+    for (int32_t i = 0; i < v->m.nv; i++) v->vr[i].c0 = c0;
     ts_energy_full(v, &e);
     r->energy_c0 = e.bending / (2 * PI * kappa * (2 - c0 * R) * (2 - c0 * R)) - 1;
-    for (int32_t i = 0; i < v->m.nv; i++) v->c0[i] = 0.0;
+    for (int32_t i = 0; i < v->m.nv; i++) v->vr[i].c0 = 0.0;
     ts_energy_full(v, NULL);
 }
 
@@ -419,12 +419,12 @@ static int cmd_cylinder(const options *o, FILE *out)
                 const double *x = v.m.x[i];
                 double cpsi = (sqrt(x[0] * x[0] + x[1] * x[1]) - Rc) / r;
                 double H = 0.5 * (1 / r + cpsi / (Rc + r * cpsi));
-                double d = fabs(v.curv[i] / (2 * v.area[i]) / H - 1);
+                double d = fabs(v.vr[i].curv / (2 * v.vr[i].area) / H - 1);
                 if (!(d <= hmax)) hmax = d;
                 hsq += d * d;
             }
             const double c0 = 0.5 / r; /* half the cylinder's C1 + C2 */
-            for (int32_t i = 0; i < v.m.nv; i++) v.c0[i] = c0;
+            for (int32_t i = 0; i < v.m.nv; i++) v.vr[i].c0 = c0;
             ts_energy e0;
             ts_energy_full(&v, &e0);
             const double E0 = E - kappa * c0 * 4 * PI * PI * Rc + 0.5 * kappa * c0 * c0 * A;

@@ -67,7 +67,7 @@ void ts_energy_sum(const ts_vesicle *v, ts_energy *e)
     const ts_mesh *m = &v->m;
     e->bending = e->binding = e->adhesion = e->pressure = e->stretching = 0.0;
     for (int32_t i = 0; i < m->nv; i++) {
-        e->bending += v->ebend[i];
+        e->bending += v->vr[i].ebend;
         e->adhesion += v->eadh[i];
     }
     for (int32_t b = 0; b < m->nb; b++) e->binding += v->ebind[b];
@@ -93,7 +93,7 @@ void ts_energy_full(ts_vesicle *v, ts_energy *e)
     if (ts_scheme_has_edges(v)) ts_scheme_all_edges(v);
     for (int32_t i = 0; i < m->nv; i++) {
         ts_geom_vertex(v, i);
-        v->ebend[i] = ts_energy_bending(v, i);
+        v->vr[i].ebend = ts_energy_bending(v, i);
         v->eadh[i] = ts_energy_adhesion(v, i, m->x[i]);
     }
     for (int32_t b = 0; b < m->nb; b++) v->ebind[b] = ts_energy_binding(v, m->bond[b][0], m->bond[b][1]);

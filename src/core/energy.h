@@ -22,8 +22,8 @@ typedef struct ts_energy {
  * moved vertex and each ring neighbour. */
 static inline double ts_energy_bending_of(const ts_vesicle *v, int32_t i, double a, double curv, double gauss)
 {
-    double d = curv / a - v->c0[i];
-    double e = 0.5 * v->kappa[i] * d * d * a;
+    double d = curv / a - v->vr[i].c0;
+    double e = 0.5 * v->vr[i].kappa * d * d * a;
     /* Excess Gaussian modulus, CMC only (reference §3.1, models 1 and 2). */
     if ((v->p.curvature_model == 1 || v->p.curvature_model == 2) && (v->type[i] & TS_TYPE_ANISOTROPIC) &&
         v->kappa2[i] != 0.0)
@@ -34,7 +34,7 @@ static inline double ts_energy_bending_of(const ts_vesicle *v, int32_t i, double
 /* Bending energy of vertex i from its cached curvature (call after ts_geom_vertex). */
 static inline double ts_energy_bending(const ts_vesicle *v, int32_t i)
 {
-    return ts_energy_bending_of(v, i, v->area[i], v->curv[i], v->gauss[i]);
+    return ts_energy_bending_of(v, i, v->vr[i].area, v->vr[i].curv, v->gauss[i]);
 }
 
 /* True if vertex i exerts an active force (ts_energy_force_direction returns true exactly then). */

@@ -79,9 +79,9 @@ static int32_t vicsek_search(const ts_vesicle *v, int32_t i, double radius, bool
                 mark[j] = ep;
                 if (hops) hops[tail] = d;
                 queue[tail++] = j;
-                s0 += wd * v->normal[j][0];
-                s1 += wd * v->normal[j][1];
-                s2 += wd * v->normal[j][2];
+                s0 += wd * v->vr[j].normal[0];
+                s1 += wd * v->vr[j].normal[1];
+                s2 += wd * v->vr[j].normal[2];
             }
         }
         if (tail == start) break; /* the layer added nothing: the cluster is exhausted */
@@ -121,7 +121,7 @@ static inline bool inhibits(const ts_vesicle *v, int32_t j)
     case TS_INHIBITOR_NO:
         return false;
     default:
-        return v->c0[j] < -1e-15;
+        return v->vr[j].c0 < -1e-15;
     }
 }
 
@@ -130,7 +130,7 @@ bool ts_energy_force_direction(const ts_vesicle *v, int32_t i, double dir[3])
     if (!ts_energy_force_on(v, i)) return false;
     const ts_mesh *m = &v->m;
     const ts_species *sp = &v->p.species[v->species[i]];
-    const double *n = v->normal[i];
+    const double *n = v->vr[i].normal;
     double g = 1.0;
     int nn = m->nn[i];
     switch (sp->force_model) {

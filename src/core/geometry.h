@@ -366,12 +366,12 @@ TS_INLINE void ts_geom_vertex_eval(const ts_star_fix *S, bool angles_on, ts_vtx_
 /* Write a vertex geometry into the caches of vertex i. */
 static inline void ts_geom_vertex_store(ts_vesicle *v, int32_t i, const ts_vtx_geom *g, bool angles_on)
 {
-    v->area[i] = g->area;
-    v->curv[i] = g->curv;
+    v->vr[i].area = g->area;
+    v->vr[i].curv = g->curv;
     if (angles_on) v->gauss[i] = g->gauss;
-    v->normal[i][0] = g->normal[0];
-    v->normal[i][1] = g->normal[1];
-    v->normal[i][2] = g->normal[2];
+    v->vr[i].normal[0] = g->normal[0];
+    v->vr[i].normal[1] = g->normal[1];
+    v->vr[i].normal[2] = g->normal[2];
 }
 
 /* ts_geom_triangle, inline for hot callers. */

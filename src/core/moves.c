@@ -184,8 +184,8 @@ TS_INLINE void vertex_eval4(const ts_vesicle *v, const ts_star_fix *S, const int
     const ts_v4d one = {1.0, 1.0, 1.0, 1.0};
     const ts_v4d curv = ts_v4d_select(nh >= 0.0, one, -one) * hl;
     const ts_v4d ninv = -1.0 / nl;
-    const ts_v4d c0 = {v->c0[vid[q0]], v->c0[vid[q0 + 1]], v->c0[vid[q0 + 2]], v->c0[vid[q0 + 3]]};
-    const ts_v4d kappa = {v->kappa[vid[q0]], v->kappa[vid[q0 + 1]], v->kappa[vid[q0 + 2]], v->kappa[vid[q0 + 3]]};
+    const ts_v4d c0 = {v->vr[vid[q0]].c0, v->vr[vid[q0 + 1]].c0, v->vr[vid[q0 + 2]].c0, v->vr[vid[q0 + 3]].c0};
+    const ts_v4d kappa = {v->vr[vid[q0]].kappa, v->vr[vid[q0 + 1]].kappa, v->vr[vid[q0 + 2]].kappa, v->vr[vid[q0 + 3]].kappa};
     const ts_v4d d = curv / area - c0;
     ts_v4d_store(o->area + q0, area);
     ts_v4d_store(o->curv + q0, curv);
@@ -208,11 +208,11 @@ TS_INLINE void vertex_eval1(const ts_vesicle *v, const ts_star_fix *S, const int
 /* Commit slot q's trial geometry and bending energy to vertex k's caches. */
 TS_INLINE void vertex_commit(ts_vesicle *v, int32_t k, const vtx_soa *g, int q, bool angles_on)
 {
-    v->area[k] = g->area[q];
-    v->curv[k] = g->curv[q];
+    v->vr[k].area = g->area[q];
+    v->vr[k].curv = g->curv[q];
     if (angles_on) v->gauss[k] = g->gauss[q];
-    for (int c = 0; c < 3; c++) v->normal[k][c] = g->normal[c][q];
-    v->ebend[k] = g->eb[q];
+    for (int c = 0; c < 3; c++) v->vr[k].normal[c] = g->normal[c][q];
+    v->vr[k].ebend = g->eb[q];
 }
 
 /* A trial triangle too close to degenerate for the star sums (geometry.h): the energy change is
@@ -318,10 +318,10 @@ TS_HOT static ts_move_result vertex_eval_cotan(ts_vesicle *v, int32_t i, const d
         do vertex_eval1(v, S, vid, q, &g); /* with angles: one vertex at a time, Gaussian term included */
         while (++q <= nn);
     }
-    double dE = g.eb[0] - v->ebend[i];
-    for (int q = 1; q <= nn; q++) dE += g.eb[q] - v->ebend[vid[q]];
+    double dE = g.eb[0] - v->vr[i].ebend;
+    for (int q = 1; q <= nn; q++) dE += g.eb[q] - v->vr[vid[q]].ebend;
 
-    /* The active force's direction reads trial normals from v->normal (reference §5.4 step 7): that
+    /* The active force's direction reads trial normals from v->vr[].normal (reference §5.4 step 7): that
      * of i, and with Vicsek alignment those of the ring's vertices that the cluster search can visit
      * (the vicsek bit; force.c). No model reads the other ring normals. Put the ones read in place,
      * slots put[0 .. nput), and back if the move is rejected. */
@@ -333,7 +333,7 @@ TS_HOT static ts_move_result vertex_eval_cotan(ts_vesicle *v, int32_t i, const d
             for (int q = 1; q <= nn; q++)
                 if (v->type[vid[q]] & TS_TYPE_VICSEK) put[nput++] = q;
         for (int s = 0; s < nput; s++) {
-            double *nq = v->normal[vid[put[s]]];
+            double *nq = v->vr[vid[put[s]]].normal;
             memcpy(nold[s], nq, sizeof nold[s]);
             for (int k = 0; k < 3; k++) nq[k] = g.normal[k][put[s]];
         }
@@ -341,7 +341,7 @@ TS_HOT static ts_move_result vertex_eval_cotan(ts_vesicle *v, int32_t i, const d
     vertex_extra ex;
     ts_move_result r = vertex_decide(v, i, dx, xn, dV, dA, dS, dE, rng, u_fixed, info, &ex);
     if (r != TS_MOVE_ACCEPTED) {
-        for (int s = 0; s < nput; s++) memcpy(v->normal[vid[put[s]]], nold[s], sizeof nold[s]);
+        for (int s = 0; s < nput; s++) memcpy(v->vr[vid[put[s]]].normal, nold[s], sizeof nold[s]);
         return r;
     }
     /* accept: commit the trial triangles and vertices */
@@ -393,16 +393,16 @@ static ts_move_result vertex_eval_reference(ts_vesicle *v, int32_t i, const doub
         }
     }
     if (ts_scheme_has_edges(v)) ts_scheme_star_edges(v, i);
-    old_ebend[0] = v->ebend[i];
+    old_ebend[0] = v->vr[i].ebend;
     ts_geom_vertex(v, i);
-    v->ebend[i] = ts_energy_bending(v, i);
-    double dE = v->ebend[i] - old_ebend[0];
+    v->vr[i].ebend = ts_energy_bending(v, i);
+    double dE = v->vr[i].ebend - old_ebend[0];
     for (int j = 0; j < nn; j++) {
         int32_t k = ring[j];
-        old_ebend[j + 1] = v->ebend[k];
+        old_ebend[j + 1] = v->vr[k].ebend;
         ts_geom_vertex(v, k);
-        v->ebend[k] = ts_energy_bending(v, k);
-        dE += v->ebend[k] - old_ebend[j + 1];
+        v->vr[k].ebend = ts_energy_bending(v, k);
+        dE += v->vr[k].ebend - old_ebend[j + 1];
     }
     vertex_extra ex;
     ts_move_result r = ok ? vertex_decide(v, i, dx, xn, dV, dA, dS, dE, rng, u_fixed, info, &ex) : reject_degenerate(info);
@@ -416,10 +416,10 @@ static ts_move_result vertex_eval_reference(ts_vesicle *v, int32_t i, const doub
         }
         if (ts_scheme_has_edges(v)) ts_scheme_star_edges(v, i);
         ts_geom_vertex(v, i);
-        v->ebend[i] = old_ebend[0];
+        v->vr[i].ebend = old_ebend[0];
         for (int j = 0; j < nn; j++) {
             ts_geom_vertex(v, ring[j]);
-            v->ebend[ring[j]] = old_ebend[j + 1];
+            v->vr[ring[j]].ebend = old_ebend[j + 1];
         }
         return r;
     }
@@ -500,13 +500,8 @@ TS_INLINE void ahead_vertex(const ts_vesicle *v, int32_t w)
     prefetch_span(m->star[w], sizeof m->star[w]);
     prefetch_span(&v->vfix[w], sizeof v->vfix[w]);
     prefetch_span(v->scorner[w], sizeof v->scorner[w]);
-    prefetch_span(v->normal[w], sizeof v->normal[w]);
-    ts_prefetch(&v->area[w]);
-    ts_prefetch(&v->curv[w]);
+    ts_prefetch(&v->vr[w]); /* 64 bytes on a 64-byte boundary */
     if (ts_geom_needs_angles(v)) ts_prefetch(&v->gauss[w]);
-    ts_prefetch(&v->ebend[w]);
-    ts_prefetch(&v->kappa[w]);
-    ts_prefetch(&v->c0[w]);
     ts_prefetch(&v->type[w]);
 }
 
@@ -731,11 +726,11 @@ static void flip_backup_xfer(ts_vesicle *v, const int32_t tri[2], const int32_t 
     for (int q = 0; q < 4; q++) {
         const int32_t u = quad[q];
         XFER(&v->vfix[u], vfix[q]);
-        XFER(&v->area[u], area[q]);
-        XFER(&v->curv[u], curv[q]);
+        XFER(&v->vr[u].area, area[q]);
+        XFER(&v->vr[u].curv, curv[q]);
         XFER(&v->gauss[u], gauss[q]);
-        XFER(v->normal[u], normal[q]);
-        XFER(&v->ebend[u], ebend[q]);
+        XFER(v->vr[u].normal, normal[q]);
+        XFER(&v->vr[u].ebend, ebend[q]);
         XFER(v->scorner[u], scorner[q]);
     }
 #undef XFER
@@ -825,7 +820,7 @@ TS_INLINE ts_move_result flip_eval_cotan(ts_vesicle *v, int32_t b, const int32_t
         vertex_eval4(v, S, quad, 0, &g);
     else
         for (int q = 0; q < 4; q++) vertex_eval1(v, S, quad, q, &g);
-    for (int q = 0; q < 4; q++) dE += g.eb[q] - v->ebend[quad[q]];
+    for (int q = 0; q < 4; q++) dE += g.eb[q] - v->vr[quad[q]].ebend;
     const double ebind_new = ts_energy_binding(v, km, kp);
     dE += ebind_new - v->ebind[b];
     double stretch[2] = {0.0, 0.0};
@@ -977,8 +972,8 @@ TS_HOT static ts_move_result flip(ts_vesicle *v, int32_t b, ts_rng *rng, double 
     else
         for (int q = 0; q < 4; q++) ts_geom_vertex(v, quad[q]);
     for (int q = 0; q < 4; q++) {
-        v->ebend[quad[q]] = ts_energy_bending(v, quad[q]);
-        dE += v->ebend[quad[q]] - fb.ebend[q];
+        v->vr[quad[q]].ebend = ts_energy_bending(v, quad[q]);
+        dE += v->vr[quad[q]].ebend - fb.ebend[q];
     }
     double ebind_new = ts_energy_binding(v, km, kp);
     dE += ebind_new - ebind_old;
@@ -1192,9 +1187,7 @@ TS_INLINE void ahead_vertex_move(const ts_vesicle *v, int32_t i)
         ts_prefetch(v->tbond[t]);
         ts_prefetch(&v->vfix[k]); /* 64 bytes on a 64-byte boundary */
         ts_prefetch(m->x[k]);
-        ts_prefetch(&v->ebend[k]);
-        ts_prefetch(&v->c0[k]);
-        ts_prefetch(&v->kappa[k]);
+        ts_prefetch(&v->vr[k]); /* 64 bytes on a 64-byte boundary */
     }
     /* an active vertex's force and accepted force direction, which lie in rows the hardware does not
      * follow when only some vertices read them (docs/performance.md, round 7) */

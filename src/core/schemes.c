@@ -138,13 +138,13 @@ static double angle_sum(const ts_vesicle *v, int32_t i)
 /* Area, curvature and Gaussian curvature done: the outward normal from the sum of inward normals. */
 static void finish(ts_vesicle *v, int32_t i, double area, double curv, const double ns[3])
 {
-    v->area[i] = area;
-    v->curv[i] = curv;
+    v->vr[i].area = area;
+    v->vr[i].curv = curv;
     if (v->p.curvature_model == 1 || v->p.curvature_model == 2) v->gauss[i] = (2.0 * PI - angle_sum(v, i)) / area;
     double nl = sqrt(dot3(ns, ns));
-    v->normal[i][0] = -ns[0] / nl;
-    v->normal[i][1] = -ns[1] / nl;
-    v->normal[i][2] = -ns[2] / nl;
+    v->vr[i].normal[0] = -ns[0] / nl;
+    v->vr[i].normal[1] = -ns[1] / nl;
+    v->vr[i].normal[2] = -ns[2] / nl;
 }
 
 static void vertex_julicher(ts_vesicle *v, int32_t i)

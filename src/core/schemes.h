@@ -14,8 +14,8 @@
 
 #include "vesicle.h"
 
-/* Recompute v->area[i], v->curv[i] (integrated signed A_i (C1 + C2), positive on a sphere),
- * v->normal[i] (outward: minus the normalised sum of the star's inward triangle normals),
+/* Recompute v->vr[i].area, v->vr[i].curv (integrated signed A_i (C1 + C2), positive on a sphere),
+ * v->vr[i].normal (outward: minus the normalised sum of the star's inward triangle normals),
  * v->gauss[i] (curvature_model 1 and 2: (2 pi - angle sum) / A_i) and v->scorner[i], for
  * v->p.scheme TS_SCHEME_COTAN_MIXED or TS_SCHEME_JULICHER (any other value: TS_SCHEME_JULICHER's
  * barycentric area with the cotangent curvature vector is not a scheme; the caller dispatches). */

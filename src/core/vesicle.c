@@ -21,17 +21,13 @@ int ts_vesicle_alloc(ts_vesicle *v, const ts_params *p, int32_t nv)
     size_t n = (size_t)nv, nt = (size_t)v->m.nt, nb = (size_t)v->m.nb;
     v->species = calloc(n, 1);
     v->type = calloc(n, 1);
-    v->c0 = calloc(n, sizeof(double));
     v->w = calloc(n, sizeof(double));
     v->f = calloc(n, sizeof(double));
-    v->kappa = calloc(n, sizeof(double));
     v->kappa2 = calloc(n, sizeof(double));
     v->adw = calloc(n, sizeof(double));
-    v->area = calloc(n, sizeof(double));
-    v->curv = calloc(n, sizeof(double));
+    v->vr = aligned_alloc(64, n * sizeof *v->vr); /* 64-byte records: n * 64 is a multiple of 64 */
+    if (v->vr) memset(v->vr, 0, n * sizeof *v->vr);
     v->gauss = calloc(n, sizeof(double));
-    v->normal = calloc(n, sizeof *v->normal);
-    v->ebend = calloc(n, sizeof(double));
     v->fdir = calloc(n, sizeof *v->fdir);
     v->eadh = calloc(n, sizeof(double));
     v->scorner = calloc(n, sizeof *v->scorner);
@@ -53,8 +49,8 @@ int ts_vesicle_alloc(ts_vesicle *v, const ts_params *p, int32_t nv)
     v->bflip = calloc(nb, 1);
     v->tbond = calloc(nt, sizeof *v->tbond);
     v->fws = ts_force_ws_create(nv);
-    if (!v->species || !v->type || !v->c0 || !v->w || !v->f || !v->kappa || !v->kappa2 || !v->adw ||
-        !v->area || !v->curv || !v->gauss || !v->normal || !v->ebend || !v->fdir || !v->eadh || !v->scorner ||
+    if (!v->species || !v->type || !v->vr || !v->w || !v->f || !v->kappa2 || !v->adw ||
+        !v->gauss || !v->fdir || !v->eadh || !v->scorner ||
         !v->tnormal || !v->tarea || !v->tvol || !v->tangle || !v->tfix || !v->tafix || !v->vfix || !v->estretch || !v->tedge || !v->ebind || !v->bquad || !v->bflip || !v->tbond ||
         !v->fws) {
         ts_vesicle_free(v);
@@ -71,17 +67,12 @@ void ts_vesicle_free(ts_vesicle *v)
     ts_mesh_free(&v->m);
     free(v->species);
     free(v->type);
-    free(v->c0);
+    free(v->vr);
     free(v->w);
     free(v->f);
-    free(v->kappa);
     free(v->kappa2);
     free(v->adw);
-    free(v->area);
-    free(v->curv);
     free(v->gauss);
-    free(v->normal);
-    free(v->ebend);
     free(v->fdir);
     free(v->eadh);
     free(v->scorner);
@@ -108,10 +99,10 @@ void ts_vesicle_set_species(ts_vesicle *v, int32_t i, int s)
     const ts_species *sp = &v->p.species[s];
     v->species[i] = (uint8_t)s;
     v->type[i] = sp->type;
-    v->c0[i] = sp->c0;
+    v->vr[i].c0 = sp->c0;
     v->w[i] = sp->w;
     v->f[i] = sp->f;
-    v->kappa[i] = sp->kappa;
+    v->vr[i].kappa = sp->kappa;
     v->kappa2[i] = sp->kappa2;
     v->adw[i] = sp->adhesion;
 }

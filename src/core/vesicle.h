@@ -41,6 +41,19 @@ typedef struct ts_counters {
     double work;          /* active work done on accepted moves, sum of f g (e . dx) */
 } ts_counters;
 
+/* The per-vertex caches and properties a vertex move reads for every vertex of a star, in one 64-byte
+ * record on a 64-byte boundary: a star then costs one cache line per vertex instead of six
+ * (docs/performance.md, round 8). */
+typedef struct ts_vrec {
+    double normal[3];      /* outward unit normal */
+    double area;           /* vertex (dual) area A_i */
+    double curv;           /* integrated signed mean curvature A_i (C1 + C2) */
+    double ebend;          /* bending energy (kappa/2)(C1+C2-c0)^2 A (+ Gaussian term) */
+    double kappa;          /* bending modulus (a property, set from the species or by a restore) */
+    double c0;             /* spontaneous curvature (a property, likewise) */
+} ts_vrec;
+_Static_assert(sizeof(ts_vrec) == 64, "ts_vrec is one cache line");
+
 typedef struct ts_vesicle {
     ts_mesh m;
     ts_params p;           /* copy of the parameters in force */
@@ -48,14 +61,12 @@ typedef struct ts_vesicle {
     /* per-vertex properties (set at creation from species, or by a restore) */
     uint8_t *species;
     uint8_t *type;
-    double *c0, *w, *f, *kappa, *kappa2, *adw;
+    double *w, *f, *kappa2, *adw;
+    /* c0, kappa (properties) and area, curv, normal, ebend (caches) of vertex i: vr[i] */
+    ts_vrec *vr;
 
     /* per-vertex caches */
-    double *area;          /* vertex (dual) area A_i */
-    double *curv;          /* integrated signed mean curvature A_i (C1 + C2) */
     double *gauss;         /* Gaussian curvature K_i (only with curvature_model 1/2) */
-    double (*normal)[3];   /* outward unit normal */
-    double *ebend;         /* bending energy (kappa/2)(C1+C2-c0)^2 A (+ Gaussian term) */
     double (*fdir)[3];     /* active force direction times inhibition, accepted state */
     double *eadh;          /* adhesion energy */
     uint8_t (*scorner)[TS_MAX_VALENCE]; /* corner (0-2) of vertex i in triangle star[i][j]; with the

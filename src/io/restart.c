@@ -131,10 +131,13 @@ static void w_f64(wbuf *b, double x)
     w_u64(b, u);
 }
 
-static void w_f64s(wbuf *b, const double *x, size_t n)
+/* n doubles, stride apart (1: an array; sizeof(ts_vrec) / 8: one field of the vertex records) */
+static void w_f64s_every(wbuf *b, const double *x, size_t n, size_t stride)
 {
-    for (size_t i = 0; i < n; i++) w_f64(b, x[i]);
+    for (size_t i = 0; i < n; i++) w_f64(b, x[i * stride]);
 }
+
+static void w_f64s(wbuf *b, const double *x, size_t n) { w_f64s_every(b, x, n, 1); }
 
 static void w_i32s(wbuf *b, const int32_t *x, size_t n)
 {
@@ -494,10 +497,11 @@ int ts_restart_encode(const ts_vesicle *v, const ts_rng *rng, const ts_restart_m
     s = w_begin(&b, "VPRP");
     w_bytes(&b, v->species, nv);
     w_bytes(&b, v->type, nv);
-    w_f64s(&b, v->c0, nv);
+    const size_t rec = sizeof(ts_vrec) / sizeof(double);
+    w_f64s_every(&b, &v->vr[0].c0, nv, rec);
     w_f64s(&b, v->w, nv);
     w_f64s(&b, v->f, nv);
-    w_f64s(&b, v->kappa, nv);
+    w_f64s_every(&b, &v->vr[0].kappa, nv, rec);
     w_f64s(&b, v->kappa2, nv);
     w_f64s(&b, v->adw, nv);
     w_f64s(&b, &v->fdir[0][0], 3 * nv);
@@ -801,10 +805,12 @@ static double as_f64(uint64_t u)
 }
 
 /* Decode arrays whose byte size the caller has checked. */
-static void r_f64s(const uint8_t *o, double *x, size_t n)
+static void r_f64s_every(const uint8_t *o, double *x, size_t n, size_t stride)
 {
-    for (size_t i = 0; i < n; i++) x[i] = as_f64(get_le(o + 8 * i, 8));
+    for (size_t i = 0; i < n; i++) x[i * stride] = as_f64(get_le(o + 8 * i, 8));
 }
+
+static void r_f64s(const uint8_t *o, double *x, size_t n) { r_f64s_every(o, x, n, 1); }
 
 static void r_i32s(const uint8_t *o, int32_t *x, size_t n)
 {
@@ -1160,9 +1166,11 @@ static int decode(const rd *r, const sect *S, ts_vesicle *v, ts_rng *rng, ts_res
     memcpy(v->species, o, unv);
     memcpy(v->type, o + unv, unv);
     o += 2 * unv;
-    double *arrays[6] = {v->c0, v->w, v->f, v->kappa, v->kappa2, v->adw};
+    const size_t rec = sizeof(ts_vrec) / sizeof(double);
+    double *arrays[6] = {&v->vr[0].c0, v->w, v->f, &v->vr[0].kappa, v->kappa2, v->adw};
+    const size_t stride[6] = {rec, 1, 1, rec, 1, 1};
     for (int k = 0; k < 6; k++) {
-        r_f64s(o, arrays[k], unv);
+        r_f64s_every(o, arrays[k], unv, stride[k]);
         o += 8 * unv;
     }
     r_f64s(o, &v->fdir[0][0], 3 * unv);
@@ -1171,7 +1179,7 @@ static int decode(const rd *r, const sect *S, ts_vesicle *v, ts_rng *rng, ts_res
             return refuse(r, "section VPRP: vertex %zu has species %d, but there are %d", i, v->species[i],
                           v->p.nspecies);
         bool fin = isfinite(v->fdir[i][0]) && isfinite(v->fdir[i][1]) && isfinite(v->fdir[i][2]);
-        for (int k = 0; k < 6; k++) fin = fin && isfinite(arrays[k][i]);
+        for (int k = 0; k < 6; k++) fin = fin && isfinite(arrays[k][i * stride[k]]);
         if (!fin) return refuse(r, "section VPRP: vertex %zu has a non-finite property", i);
     }
 

@@ -651,7 +651,7 @@ static int read_topology(rctx *c)
 
 static bool same_kind(const ts_vesicle *v, int32_t i, uint8_t type, double c0, double w, double f, double kappa)
 {
-    return v->type[i] == type && v->c0[i] == c0 && v->w[i] == w && v->f[i] == f && v->kappa[i] == kappa;
+    return v->type[i] == type && v->vr[i].c0 == c0 && v->w[i] == w && v->f[i] == f && v->vr[i].kappa == kappa;
 }
 
 /* No species array: species 0 for the bare type 4, else one species per distinct (type, c0, w, f,
@@ -673,8 +673,8 @@ static int derive_species(rctx *c, bool have_kappa2)
             continue;
         }
         int k = 1;
-        while (k < ns && !same_kind(v, i, v->type[first[k]], v->c0[first[k]], v->w[first[k]], v->f[first[k]],
-                                    v->kappa[first[k]]))
+        while (k < ns && !same_kind(v, i, v->type[first[k]], v->vr[first[k]].c0, v->w[first[k]], v->f[first[k]],
+                                    v->vr[first[k]].kappa))
             k++;
         if (k == ns) {
             if (ns == TS_MAX_SPECIES)
@@ -696,10 +696,10 @@ static int derive_species(rctx *c, bool have_kappa2)
         if (match[k] < 0) {
             snprintf(sp.name, sizeof sp.name, "vtu%d", k);
             sp.type = v->type[i];
-            sp.c0 = v->c0[i];
+            sp.c0 = v->vr[i].c0;
             sp.w = v->w[i];
             sp.f = v->f[i];
-            sp.kappa = v->kappa[i];
+            sp.kappa = v->vr[i].kappa;
             if (have_kappa2) sp.kappa2 = v->kappa2[i];
             sp.adhesion = v->adw[i];
         }
@@ -745,18 +745,20 @@ static int read_point_data(rctx *c)
     free(a);
     if (rc) return rc;
 
+    const size_t rec = sizeof(ts_vrec) / sizeof(double);
     const struct {
         const char *name;
         double *dst;
+        size_t stride; /* 1: an array; rec: a field of the vertex records */
         bool required;
         const char *what;
     } reals[] = {
-        {"spontaneous_curvature", v->c0, true, "c0 of each vertex"},
-        {"bonding_strength", v->w, true, "w of each vertex"},
-        {"direct_force", v->f, true, "the active force f of each vertex"},
-        {"adhesion_strength", v->adw, true, "ad_w of each vertex"},
-        {"bending_modulus", v->kappa, true, "kappa of each vertex"},
-        {"second_bending_modulus", v->kappa2, false, NULL},
+        {"spontaneous_curvature", &v->vr[0].c0, rec, true, "c0 of each vertex"},
+        {"bonding_strength", v->w, 1, true, "w of each vertex"},
+        {"direct_force", v->f, 1, true, "the active force f of each vertex"},
+        {"adhesion_strength", v->adw, 1, true, "ad_w of each vertex"},
+        {"bending_modulus", &v->vr[0].kappa, rec, true, "kappa of each vertex"},
+        {"second_bending_modulus", v->kappa2, 1, false, NULL},
     };
     bool have_kappa2 = false;
     for (size_t k = 0; k < sizeof reals / sizeof reals[0]; k++) {
@@ -765,7 +767,7 @@ static int read_point_data(rctx *c)
         if (rc) return rc;
         for (size_t i = 0; i < nv && !rc; i++) {
             if (!isfinite(a[i])) rc = refuse(c, "DataArray '%s': vertex %zu has a non-finite value", reals[k].name, i);
-            reals[k].dst[i] = a[i];
+            reals[k].dst[i * reals[k].stride] = a[i];
         }
         free(a);
         if (rc) return rc;

@@ -13,6 +13,7 @@
 #include <inttypes.h>
 #include <limits.h>
 #include <math.h>
+#include <stddef.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
@@ -193,6 +194,7 @@ void ts_xml_write_escaped(FILE *fp, const char *s, size_t len, bool attribute)
 
 typedef enum {
     SRC_F64,         /* Float64 from a double array (NULL: zeros) */
+    SRC_REC,         /* Float64 from one field of the vertex records v->vr (NULL: zeros) */
     SRC_MEAN_CURV,   /* Float64 curv / (2 area) */
     SRC_CELL_BOND,   /* Float64 per cell: ebind for the lines, 0 for the triangles */
     SRC_CELL_TRI,    /* Float64 per cell: 0 for the lines, estretch for the triangles */
@@ -210,6 +212,7 @@ typedef struct vtu_src {
     src_kind kind;
     const void *data;
     size_t count;          /* number of values (tuples times components) */
+    int ncomp;             /* components per tuple */
     const ts_vesicle *v;
     size_t cur_i, cur_j;   /* cursor of SRC_RING / SRC_STAR (blocks are filled in order) */
 } vtu_src;
@@ -278,11 +281,20 @@ static void src_fill(vtu_src *s, size_t first, size_t n, uint8_t *out)
         for (size_t i = 0; i < n; i++) st_f64(out + 8 * i, d ? d[first + i] : 0.0);
         break;
     }
+    case SRC_REC: { /* data: the field in record 0; value k is component k % ncomp of record k / ncomp */
+        const double *d = s->data;
+        const size_t rec = sizeof(ts_vrec) / sizeof(double), nc = (size_t)s->ncomp;
+        for (size_t i = 0; i < n; i++) {
+            const size_t k = first + i;
+            st_f64(out + 8 * i, d ? d[(k / nc) * rec + k % nc] : 0.0);
+        }
+        break;
+    }
     case SRC_MEAN_CURV:
         for (size_t i = 0; i < n; i++) {
             size_t k = first + i;
-            double a = v->area ? v->area[k] : 0.0;
-            st_f64(out + 8 * i, (v->curv && a != 0.0) ? v->curv[k] / (2.0 * a) : 0.0);
+            double a = v->vr ? v->vr[k].area : 0.0;
+            st_f64(out + 8 * i, a != 0.0 ? v->vr[k].curv / (2.0 * a) : 0.0);
         }
         break;
     case SRC_CELL_BOND:
@@ -469,8 +481,14 @@ static void put_array(vtu_out *o, const char *name, int ncomp, vtu_src *s)
 static void put(vtu_out *o, const ts_vesicle *v, const char *name, int ncomp, src_kind kind,
                 const void *data, size_t count)
 {
-    vtu_src s = {.kind = kind, .data = data, .count = count, .v = v};
+    vtu_src s = {.kind = kind, .data = data, .count = count, .ncomp = ncomp, .v = v};
     put_array(o, name, ncomp, &s);
+}
+
+/* A field of the vertex records, for SRC_REC: its address in record 0. */
+static const void *rec_field(const ts_vesicle *v, size_t offset)
+{
+    return v->vr ? (const char *)v->vr + offset : NULL;
 }
 
 static void write_real_element(FILE *fp, const char *tag, double x)
@@ -515,19 +533,19 @@ static void write_vesicle(vtu_out *o, const ts_vesicle *v, const char *tape_text
     fputs("<PointData Scalars=\"vertices_idx\" Vectors=\"force\">\n", fp);
     put(o, v, "vertices_idx", 1, SRC_INDEX, NULL, nv);
     put(o, v, "type", 1, SRC_U8, v->type, nv);
-    put(o, v, "spontaneous_curvature", 1, SRC_F64, v->c0, nv);
+    put(o, v, "spontaneous_curvature", 1, SRC_REC, rec_field(v, offsetof(ts_vrec, c0)), nv);
     put(o, v, "bonding_strength", 1, SRC_F64, v->w, nv);
     put(o, v, "direct_force", 1, SRC_F64, v->f, nv);
     put(o, v, "adhesion_strength", 1, SRC_F64, v->adw, nv);
-    put(o, v, "curvature", 1, SRC_F64, v->curv, nv);
+    put(o, v, "curvature", 1, SRC_REC, rec_field(v, offsetof(ts_vrec, curv)), nv);
     put(o, v, "second_curvature", 1, SRC_F64, v->gauss, nv);
-    put(o, v, "bending_modulus", 1, SRC_F64, v->kappa, nv);
+    put(o, v, "bending_modulus", 1, SRC_REC, rec_field(v, offsetof(ts_vrec, kappa)), nv);
     put(o, v, "second_bending_modulus", 1, SRC_F64, v->kappa2, nv);
-    put(o, v, "bending_energy", 1, SRC_F64, v->ebend, nv);
-    put(o, v, "normal", 3, SRC_F64, v->normal ? &v->normal[0][0] : NULL, 3 * nv);
+    put(o, v, "bending_energy", 1, SRC_REC, rec_field(v, offsetof(ts_vrec, ebend)), nv);
+    put(o, v, "normal", 3, SRC_REC, rec_field(v, offsetof(ts_vrec, normal)), 3 * nv);
     put(o, v, "force", 3, SRC_F64, v->fdir ? &v->fdir[0][0] : NULL, 3 * nv);
     put(o, v, "species", 1, SRC_U8, v->species, nv);
-    put(o, v, "vertex_area", 1, SRC_F64, v->area, nv);
+    put(o, v, "vertex_area", 1, SRC_REC, rec_field(v, offsetof(ts_vrec, area)), nv);
     put(o, v, "mean_curvature", 1, SRC_MEAN_CURV, NULL, nv);
     put(o, v, "adhesion_energy", 1, SRC_F64, v->eadh, nv);
     fputs("</PointData>\n<CellData Scalars=\"bonding_energy\">\n", fp);

@@ -147,7 +147,7 @@ static void active_work_formula(void)
     int tested = 0;
     for (int32_t i = 0; i < v.m.nv && tested < 20; i++) {
         if (!(v.type[i] & TS_TYPE_ACTIVE)) continue;
-        double dx[3] = {0.05 * v.normal[i][0] + 0.02, 0.05 * v.normal[i][1], 0.05 * v.normal[i][2] - 0.01};
+        double dx[3] = {0.05 * v.vr[i].normal[0] + 0.02, 0.05 * v.vr[i].normal[1], 0.05 * v.vr[i].normal[2] - 0.01};
         ts_move_info info;
         /* u > 1 with dE >= 0 rejects; with dE < 0 accepts; either way info carries dE and work */
         ts_move_result r = ts_move_vertex_by(&v, i, dx, 2.0, &info);
@@ -157,7 +157,7 @@ static void active_work_formula(void)
         if (r == TS_MOVE_ACCEPTED) for (int k = 0; k < 3; k++) xo[k] -= dx[k];
         for (int k = 0; k < 3; k++) v.m.x[i][k] = xo[k] + dx[k];
         ts_energy_full(&v, NULL);
-        double n[3] = {v.normal[i][0], v.normal[i][1], v.normal[i][2]};
+        double n[3] = {v.vr[i].normal[0], v.vr[i].normal[1], v.vr[i].normal[2]};
         for (int k = 0; k < 3; k++) v.m.x[i][k] = (r == TS_MOVE_ACCEPTED) ? xo[k] + dx[k] : xo[k];
         ts_vesicle_refresh(&v);
         double expect = p.f * (n[0] * dx[0] + n[1] * dx[1] + n[2] * dx[2]);

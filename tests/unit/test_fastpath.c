@@ -58,8 +58,7 @@ static int same_state(const ts_vesicle *a, const ts_vesicle *b, bool totals)
                 a->scorner[i][j] != b->scorner[i][j])
                 return 3;
     if (!SAME(ma->bond, mb->bond, nb) || !SAME(ma->tri, mb->tri, nt)) return 4;
-    if (!SAME(a->area, b->area, nv) || !SAME(a->curv, b->curv, nv) || !SAME(a->normal, b->normal, nv) ||
-        !SAME(a->ebend, b->ebend, nv) || !SAME(a->gauss, b->gauss, nv))
+    if (!SAME(a->vr, b->vr, nv) || !SAME(a->gauss, b->gauss, nv)) /* vr: c0, kappa and the caches */
         return 5;
     if (!SAME(a->fdir, b->fdir, nv) || !SAME(a->eadh, b->eadh, nv)) return 6;
     if (!SAME(a->tnormal, b->tnormal, nt) || !SAME(a->tarea, b->tarea, nt) || !SAME(a->tvol, b->tvol, nt) ||
@@ -142,10 +141,9 @@ static void caches_equal_recomputation(void)
         memcpy(b.m.tri, a.m.tri, sizeof *a.m.tri * nt);
         memcpy(b.species, a.species, nv);
         memcpy(b.type, a.type, nv);
-        memcpy(b.c0, a.c0, sizeof(double) * nv);
+        for (size_t i = 0; i < nv; i++) b.vr[i].c0 = a.vr[i].c0, b.vr[i].kappa = a.vr[i].kappa;
         memcpy(b.w, a.w, sizeof(double) * nv);
         memcpy(b.f, a.f, sizeof(double) * nv);
-        memcpy(b.kappa, a.kappa, sizeof(double) * nv);
         memcpy(b.kappa2, a.kappa2, sizeof(double) * nv);
         memcpy(b.adw, a.adw, sizeof(double) * nv);
         memcpy(b.fdir, a.fdir, sizeof *a.fdir * nv);

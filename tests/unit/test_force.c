@@ -79,7 +79,7 @@ static void model0_normal(void)
     ts_vesicle_refresh(&v);
     double d[3];
     CHECK(ts_energy_force_direction(&v, i, d));
-    CHECK(d[0] == v.normal[i][0] && d[1] == v.normal[i][1] && d[2] == v.normal[i][2]);
+    CHECK(d[0] == v.vr[i].normal[0] && d[1] == v.vr[i].normal[1] && d[2] == v.vr[i].normal[2]);
     /* no force: a bare vertex, and an active one with |f| < 1e-15 */
     CHECK(!ts_energy_force_direction(&v, v.m.ring[i][0], d));
     v.f[i] = 0.5e-15;
@@ -93,7 +93,7 @@ static void model0_normal(void)
 /* Sets the species of vertex i to SP_ACTIVE with the given model and returns g * n_i computed here. */
 static void expect_g(const ts_vesicle *v, int32_t i, double g, double e[3])
 {
-    for (int k = 0; k < 3; k++) e[k] = g * v->normal[i][k];
+    for (int k = 0; k < 3; k++) e[k] = g * v->vr[i].normal[k];
 }
 
 static void check_dir(const ts_vesicle *v, int32_t i, const double e[3], const char *what)
@@ -156,13 +156,13 @@ static void model2_proportional(void)
     expect_g(&v, i, (double)(nn - 2) / nn, e);
     check_dir(&v, i, e, "model 2, two concave neighbours");
     /* REF threshold: c0 = -1e-16 is not concave, c0 = -1e-14 is (per-vertex c0, as after a restore) */
-    v.c0[r[2]] = -1e-16;
+    v.vr[r[2]].c0 = -1e-16;
     expect_g(&v, i, (double)(nn - 2) / nn, e);
     check_dir(&v, i, e, "model 2, c0 = -1e-16");
-    v.c0[r[2]] = -1e-14;
+    v.vr[r[2]].c0 = -1e-14;
     expect_g(&v, i, (double)(nn - 3) / nn, e);
     check_dir(&v, i, e, "model 2, c0 = -1e-14");
-    v.c0[r[2]] = 0;
+    v.vr[r[2]].c0 = 0;
     /* explicit species flags override c0: concave species declared non-inhibiting, a convex one inhibiting */
     v.p.species[SP_CONCAVE].inhibitor = TS_INHIBITOR_NO;
     v.p.species[SP_OTHER].inhibitor = TS_INHIBITOR_YES;
@@ -245,9 +245,9 @@ static void vicsek_expected(const ts_vesicle *v, int32_t i, double s, double r, 
     for (int32_t j = 0; j < v->m.nv; j++) {
         if (j == i || dist[j] == INT32_MAX || (double)dist[j] > r) continue;
         double w = inverse ? 1.0 / dist[j] : 1.0;
-        for (int k = 0; k < 3; k++) S[k] += w * v->normal[j][k];
+        for (int k = 0; k < 3; k++) S[k] += w * v->vr[j].normal[k];
     }
-    for (int k = 0; k < 3; k++) S[k] = v->normal[i][k] + s * S[k];
+    for (int k = 0; k < 3; k++) S[k] = v->vr[i].normal[k] + s * S[k];
     double l = sqrt(dot3(S, S));
     for (int k = 0; k < 3; k++) e[k] = S[k] / l;
     free(dist);
@@ -407,7 +407,7 @@ static void vicsek_path_through_bare(void)
     CHECK(n == 2 && out[0] == a && hops[0] == 1 && out[1] == b && hops[1] == 2);
     /* hand formula: S = n_i + 1 * (n_a / 1 + n_b / 2) */
     double S[3], d[3];
-    for (int k = 0; k < 3; k++) S[k] = v.normal[i][k] + (v.normal[a][k] + 0.5 * v.normal[b][k]);
+    for (int k = 0; k < 3; k++) S[k] = v.vr[i].normal[k] + (v.vr[a].normal[k] + 0.5 * v.vr[b].normal[k]);
     double l = sqrt(dot3(S, S));
     CHECK(ts_energy_force_direction(&v, i, d));
     for (int k = 0; k < 3; k++) CHECK_NEAR(d[k], S[k] / l, 1e-15, 0);
@@ -445,15 +445,15 @@ static void vicsek_degenerate_sum(void)
     double e[3];
     expect_g(&v, i, 1.0, e);
     /* n_j = -n_i with s = 1: S = 0 exactly */
-    for (int k = 0; k < 3; k++) v.normal[j][k] = -v.normal[i][k];
+    for (int k = 0; k < 3; k++) v.vr[j].normal[k] = -v.vr[i].normal[k];
     check_dir(&v, i, e, "S = 0");
     /* S tiny but not zero: still the fallback */
     v.p.species[SP_ACTIVE].vicsek_strength = 1.0 + 1e-14;
     check_dir(&v, i, e, "|S| = 1e-14");
     /* a non-finite neighbour normal */
-    v.normal[j][0] = NAN;
+    v.vr[j].normal[0] = NAN;
     check_dir(&v, i, e, "NaN normal");
-    v.normal[j][0] = INFINITY;
+    v.vr[j].normal[0] = INFINITY;
     check_dir(&v, i, e, "infinite normal");
     v.p.species[SP_ACTIVE].vicsek_strength = 1.0;
     /* during a move: a vertex two hops away (normal not recomputed by the move) has a NaN normal */
@@ -466,7 +466,7 @@ static void vicsek_degenerate_sum(void)
     CHECK(far >= 0);
     ts_vesicle_set_species(&v, far, SP_CONCAVE);
     ts_vesicle_refresh(&v);
-    v.normal[far][2] = NAN;
+    v.vr[far].normal[2] = NAN;
     int moved = 0;
     for (int t = 0; t < 50; t++) {
         double dx[3] = {0.02 * (ts_rng_uniform(rng) - 0.5), 0.02 * (ts_rng_uniform(rng) - 0.5),
@@ -478,7 +478,7 @@ static void vicsek_degenerate_sum(void)
         if (r == TS_MOVE_ACCEPTED) {
             moved++;
             CHECK(isfinite(v.fdir[i][0]) && isfinite(v.fdir[i][1]) && isfinite(v.fdir[i][2]));
-            CHECK_NEAR(info.work, v.f[i] * dot3(v.normal[i], dx), 1e-15, 1e-12);
+            CHECK_NEAR(info.work, v.f[i] * dot3(v.vr[i].normal, dx), 1e-15, 1e-12);
         }
     }
     CHECK(moved > 0);
@@ -507,7 +507,7 @@ static void work_of_displacement(void)
         int tested = 0, nonunit = 0, nonnormal = 0, stored = 0;
         for (int32_t i = 0; i < nv && tested < 30; i++) {
             if (v.species[i] != SP_ACTIVE) continue;
-            double dx[3] = {0.04 * v.normal[i][0] + 0.015, 0.04 * v.normal[i][1] - 0.01, 0.04 * v.normal[i][2] + 0.02};
+            double dx[3] = {0.04 * v.vr[i].normal[0] + 0.015, 0.04 * v.vr[i].normal[1] - 0.01, 0.04 * v.vr[i].normal[2] + 0.02};
             double fdir_old[3];
             memcpy(fdir_old, v.fdir[i], sizeof fdir_old);
             ts_move_info info;
@@ -553,7 +553,7 @@ static void work_of_displacement(void)
             ts_energy_force_direction(&v, i, d);
             stored += memcmp(d, v.fdir[i], sizeof d) == 0;
             nonunit += fabs(g - 1.0) > 1e-12;
-            nonnormal += fabs(dot3(e, v.normal[i]) - 1.0) > 1e-9;
+            nonnormal += fabs(dot3(e, v.vr[i].normal) - 1.0) > 1e-9;
             tested++;
         }
         CHECK_MSG(tested >= 15, "model %d: only %d accepted moves tested", model, tested);

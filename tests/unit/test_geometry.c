@@ -42,13 +42,13 @@ static void sphere(int nshell, double R, double c0, sphere_err *out)
     /* pointwise mean curvature: (C1+C2)/2 = curv/(2A) should be 1/R everywhere */
     double worst = 0, sumA = 0;
     for (int32_t i = 0; i < v.m.nv; i++) {
-        double h = v.curv[i] / (2 * v.area[i]);
+        double h = v.vr[i].curv / (2 * v.vr[i].area);
         if (fabs(h * R - 1) > worst) worst = fabs(h * R - 1);
-        sumA += v.area[i];
+        sumA += v.vr[i].area;
     }
     out->hmean = worst;
     CHECK_NEAR(sumA, v.total_area, 1e-9, 1e-9); /* dual areas partition the surface */
-    for (int32_t i = 0; i < v.m.nv; i++) v.c0[i] = c0;
+    for (int32_t i = 0; i < v.m.nv; i++) v.vr[i].c0 = c0;
     ts_energy_full(&v, &e);
     double expect = 2 * PI * p.kappa * (2 - c0 * R) * (2 - c0 * R);
     out->energy_c0 = fabs(e.bending - expect) / expect;
@@ -104,7 +104,7 @@ static void gauss_bonnet(void)
         for (int k = 0; k < 3; k++) v.m.x[i][k] += 0.1 * (ts_rng_uniform(rng) - 0.5);
     ts_energy_full(&v, NULL);
     double s = 0;
-    for (int32_t i = 0; i < v.m.nv; i++) s += v.gauss[i] * v.area[i];
+    for (int32_t i = 0; i < v.m.nv; i++) s += v.gauss[i] * v.vr[i].area;
     CHECK_NEAR(s, 4 * PI, 1e-9, 0);
     ts_vesicle_free(&v);
     ts_rng_destroy(rng);

@@ -213,17 +213,12 @@ static int same_state(const ts_vesicle *a, const ts_vesicle *b)
     if (!SAME(a->m.bond, b->m.bond, 8 * nb)) return 6;
     if (!SAME(a->m.tri, b->m.tri, 12 * nt)) return 7;
     if (!SAME(a->species, b->species, nv) || !SAME(a->type, b->type, nv)) return 8;
-    if (!SAME(a->c0, b->c0, 8 * nv) || !SAME(a->w, b->w, 8 * nv) || !SAME(a->f, b->f, 8 * nv)) return 9;
-    if (!SAME(a->kappa, b->kappa, 8 * nv) || !SAME(a->kappa2, b->kappa2, 8 * nv) ||
-        !SAME(a->adw, b->adw, 8 * nv))
-        return 10;
+    if (!SAME(a->w, b->w, 8 * nv) || !SAME(a->f, b->f, 8 * nv)) return 9;
+    if (!SAME(a->kappa2, b->kappa2, 8 * nv) || !SAME(a->adw, b->adw, 8 * nv)) return 10;
     if (!SAME(a->fdir, b->fdir, 24 * nv)) return 11;
-    if (!SAME(a->area, b->area, 8 * nv) || !SAME(a->curv, b->curv, 8 * nv) ||
-        !SAME(a->gauss, b->gauss, 8 * nv))
-        return 12;
-    if (!SAME(a->normal, b->normal, 24 * nv) || !SAME(a->ebend, b->ebend, 8 * nv) ||
-        !SAME(a->eadh, b->eadh, 8 * nv))
-        return 13;
+    if (!SAME(a->gauss, b->gauss, 8 * nv)) return 12;
+    /* the vertex records: c0 and kappa, area, curv, normal and ebend */
+    if (!SAME(a->vr, b->vr, sizeof *a->vr * nv) || !SAME(a->eadh, b->eadh, 8 * nv)) return 13;
     if (!SAME(a->tnormal, b->tnormal, 24 * nt) || !SAME(a->tarea, b->tarea, 8 * nt) ||
         !SAME(a->tvol, b->tvol, 8 * nt))
         return 14;
@@ -775,7 +770,7 @@ static void optional_records(void)
         if (rc == TS_RESTART_OK) {
             CHECK(v.p.scheme == TS_SCHEME_JULICHER && v.p.prevent_obtuse);
             CHECK(v.count.vertex_result[TS_REJ_OBTUSE] == 5 && v.count.flip_result[TS_REJ_OBTUSE] == 6);
-            CHECK(v.area[0] == a.v.area[0] && v.curv[0] == a.v.curv[0]); /* caches of the scheme */
+            CHECK(v.vr[0].area == a.v.vr[0].area && v.vr[0].curv == a.v.vr[0].curv); /* caches of the scheme */
             ts_vesicle_free(&v);
             ts_restart_meta_clear(&m);
         }

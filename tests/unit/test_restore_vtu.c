@@ -159,18 +159,13 @@ static void compare_vesicles(const ts_vesicle *a, const ts_vesicle *b)
     CHECK(SAME(ma->tri, mb->tri, nt));
     CHECK(SAME(a->species, b->species, nv));
     CHECK(SAME(a->type, b->type, nv));
-    CHECK(SAME(a->c0, b->c0, nv));
+    CHECK(SAME(a->vr, b->vr, nv)); /* c0 and kappa, area, curv, normal and ebend */
     CHECK(SAME(a->w, b->w, nv));
     CHECK(SAME(a->f, b->f, nv));
-    CHECK(SAME(a->kappa, b->kappa, nv));
     CHECK(SAME(a->kappa2, b->kappa2, nv));
     CHECK(SAME(a->adw, b->adw, nv));
     CHECK(SAME(a->fdir, b->fdir, nv));
-    CHECK(SAME(a->area, b->area, nv));
-    CHECK(SAME(a->curv, b->curv, nv));
     CHECK(SAME(a->gauss, b->gauss, nv));
-    CHECK(SAME(a->normal, b->normal, nv));
-    CHECK(SAME(a->ebend, b->ebend, nv));
     CHECK(SAME(a->eadh, b->eadh, nv));
     CHECK(SAME(a->tnormal, b->tnormal, nt));
     CHECK(SAME(a->tarea, b->tarea, nt));
@@ -314,12 +309,12 @@ static void test_field_file(void)
     for (int32_t i = 0; i < v.m.nv; i++) {
         if (v.species[i] == 1) {
             n1++;
-            props &= v.type[i] == TS_TYPE_CMC && v.c0[i] == 1.0 && v.w[i] == 1.0 && v.f[i] == 1.0;
+            props &= v.type[i] == TS_TYPE_CMC && v.vr[i].c0 == 1.0 && v.w[i] == 1.0 && v.f[i] == 1.0;
         } else if (v.species[i] == 0) {
             n0++;
-            props &= v.type[i] == TS_TYPE_BARE && v.c0[i] == 0.0 && v.w[i] == 0.0 && v.f[i] == 0.0;
+            props &= v.type[i] == TS_TYPE_BARE && v.vr[i].c0 == 0.0 && v.w[i] == 0.0 && v.f[i] == 0.0;
         }
-        props &= v.kappa[i] == 20.0 && v.kappa2[i] == 0.0 && v.adw[i] == 1.0;
+        props &= v.vr[i].kappa == 20.0 && v.kappa2[i] == 0.0 && v.adw[i] == 1.0;
     }
     CHECK(n1 == 12 && n0 == 70 && props);
     CHECK(v.p.nspecies == 2 && v.p.species_count[1] == 12 && v.p.species[1].type == TS_TYPE_CMC &&
@@ -337,8 +332,8 @@ static void test_field_file(void)
     CHECK(ts_vtu_read_array(FIELD_VTU, "curvature", &curv, &n, &nc, NULL) == TS_VTU_OK && n == 82);
     double worst_e = 0.0, worst_c = 0.0;
     for (size_t i = 0; be && curv && i < 82; i++) {
-        double de = fabs(v.ebend[i] * v.kappa[i] - be[i]) / (1.0 + fabs(be[i]));
-        double dc = fabs(v.curv[i] - curv[i]) / (1.0 + fabs(curv[i]));
+        double de = fabs(v.vr[i].ebend * v.vr[i].kappa - be[i]) / (1.0 + fabs(be[i]));
+        double dc = fabs(v.vr[i].curv - curv[i]) / (1.0 + fabs(curv[i]));
         if (de > worst_e) worst_e = de;
         if (dc > worst_c) worst_c = dc;
     }
@@ -389,7 +384,7 @@ static void test_small_field_file(void)
     CHECK(strcmp(v.p.species[1].name, "cmc") == 0 && v.p.species[1].c0 == 1.0);
     CHECK(v.p.species[2].c0 == -0.5 && v.p.species[2].f == 0.5 && v.p.species[2].type == TS_TYPE_CMC &&
           v.p.species[2].kappa == 20.0);
-    CHECK(v.c0[16] == -0.5 && v.f[16] == 0.5 && v.w[16] == 1.0);
+    CHECK(v.vr[16].c0 == -0.5 && v.f[16] == 0.5 && v.w[16] == 1.0);
     CHECK_MSG(strstr(msg, "species 2") != NULL, "%s", msg);
     /* the stored force directions (the outward normals of the file) are taken as they are */
     CHECK(v.fdir[3][0] != 0.0 || v.fdir[3][1] != 0.0 || v.fdir[3][2] != 0.0);
@@ -461,7 +456,7 @@ static void test_optional_data(void)
         bool fd = true;
         for (int32_t i = 0; i < v.m.nv; i++) {
             bool active = v.type[i] & TS_TYPE_ACTIVE;
-            for (int k = 0; k < 3; k++) fd &= active ? v.fdir[i][k] == v.normal[i][k] : v.fdir[i][k] == 0.0;
+            for (int k = 0; k < 3; k++) fd &= active ? v.fdir[i][k] == v.vr[i].normal[k] : v.fdir[i][k] == 0.0;
         }
         CHECK(fd);
         CHECK(v.kappa2[3] == 3.0 && v.kappa2[11] == 3.0 && v.kappa2[0] == 0.0);

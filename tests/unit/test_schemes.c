@@ -194,9 +194,9 @@ static void sphere_measure(int nshell, ts_scheme scheme, mesh_kind kind, sphere_
     out->hmax6 = 0;
     out->valence_min = TS_MAX_VALENCE, out->valence_max = 0;
     for (int32_t i = 0; i < v.m.nv; i++) {
-        sum += v.area[i];
-        out->negative_area += !(v.area[i] > 0);
-        double d = fabs(v.curv[i] / (2 * v.area[i]) * R - 1);
+        sum += v.vr[i].area;
+        out->negative_area += !(v.vr[i].area > 0);
+        double d = fabs(v.vr[i].curv / (2 * v.vr[i].area) * R - 1);
         if (!(d <= worst)) worst = d;
         if (v.m.nn[i] == 6 && !(d <= out->hmax6)) out->hmax6 = d;
         sq += d * d;
@@ -210,7 +210,7 @@ static void sphere_measure(int nshell, ts_scheme scheme, mesh_kind kind, sphere_
     out->hrms = sqrt(sq / v.m.nv);
     out->obtuse = obtuse_triangles(&v);
     out->folded = folded_triangles(&v);
-    for (int32_t i = 0; i < v.m.nv; i++) v.c0[i] = 0.5 / R;
+    for (int32_t i = 0; i < v.m.nv; i++) v.vr[i].c0 = 0.5 / R;
     ts_energy_full(&v, &e);
     out->energy_c0 = fabs(e.bending / (2 * PI * 20.0 * 1.5 * 1.5) - 1);
     ts_vesicle_free(&v);
@@ -327,8 +327,7 @@ static void mixed_is_circumcentric_where_acute(void)
     ts_energy_full(&v, NULL);
     const int32_t nv = v.m.nv;
     double *area = malloc(sizeof(double) * (size_t)nv), *curv = malloc(sizeof(double) * (size_t)nv);
-    memcpy(area, v.area, sizeof(double) * (size_t)nv);
-    memcpy(curv, v.curv, sizeof(double) * (size_t)nv);
+    for (int32_t i = 0; i < nv; i++) area[i] = v.vr[i].area, curv[i] = v.vr[i].curv;
     v.p.scheme = TS_SCHEME_COTAN_MIXED;
     ts_energy_full(&v, NULL);
     int same = 0, differ = 0, bad = 0, obtuse_same = 0;
@@ -347,7 +346,7 @@ static void mixed_is_circumcentric_where_acute(void)
         }
         /* the cotangent scheme's star sums are rounded to 2^-40 (geometry.h), the mixed one's are not:
          * equal means equal to 1e-11 relative (a few units of that rounding) */
-        bool eq = fabs(v.area[i] - area[i]) <= 1e-11 * area[i] && fabs(v.curv[i] - curv[i]) <= 1e-11 * fabs(curv[i]);
+        bool eq = fabs(v.vr[i].area - area[i]) <= 1e-11 * area[i] && fabs(v.vr[i].curv - curv[i]) <= 1e-11 * fabs(curv[i]);
         if (obtuse) differ += !eq, obtuse_same += eq;
         else same++, bad += !eq;
     }
@@ -379,13 +378,13 @@ static void obtuse_star(void)
         CHECK(folded_triangles(&v) == 0);
         double amin = INFINITY, emin = INFINITY;
         for (int32_t j = 0; j < v.m.nv; j++) {
-            if (v.area[j] < amin) amin = v.area[j];
-            if (v.ebend[j] < emin) emin = v.ebend[j];
+            if (v.vr[j].area < amin) amin = v.vr[j].area;
+            if (v.vr[j].ebend < emin) emin = v.vr[j].ebend;
         }
         fprintf(stderr, "  %-15s vertex next to an edge: A_a %.3f A_b %.3f min A_i %.3f min E_i %.3f E %.2f\n",
-                ts_scheme_name(SCHEMES[s]), v.area[a], v.area[b], amin, emin, e.bending);
+                ts_scheme_name(SCHEMES[s]), v.vr[a].area, v.vr[b].area, amin, emin, e.bending);
         if (SCHEMES[s] == TS_SCHEME_COTAN) {
-            CHECK_MSG(v.area[a] < 0 && v.area[b] < 0 && emin < 0, "the circumcentric area did not fail as expected");
+            CHECK_MSG(v.vr[a].area < 0 && v.vr[b].area < 0 && emin < 0, "the circumcentric area did not fail as expected");
         } else {
             CHECK_MSG(amin > 0 && emin >= 0, "%s: a vertex area or bending energy is not positive",
                       ts_scheme_name(SCHEMES[s]));
@@ -415,8 +414,8 @@ static void dmax_runaway(void)
         for (int sweep = 0; sweep < 300; sweep++) {
             ts_sweep(&v, rng);
             for (int32_t i = 0; i < v.m.nv; i++) {
-                if (v.area[i] < amin) amin = v.area[i];
-                if (v.ebend[i] < emin) emin = v.ebend[i];
+                if (v.vr[i].area < amin) amin = v.vr[i].area;
+                if (v.vr[i].ebend < emin) emin = v.vr[i].ebend;
             }
         }
         ts_energy e;
@@ -451,7 +450,7 @@ static void gauss_bonnet(void)
             for (int k = 0; k < 3; k++) v.m.x[i][k] += 0.1 * (ts_rng_uniform(rng) - 0.5);
         ts_energy_full(&v, NULL);
         double sum = 0;
-        for (int32_t i = 0; i < v.m.nv; i++) sum += v.gauss[i] * v.area[i];
+        for (int32_t i = 0; i < v.m.nv; i++) sum += v.gauss[i] * v.vr[i].area;
         CHECK_MSG(fabs(sum - 4 * PI) < 1e-9, "%s: sum K A = %.15g", ts_scheme_name(SCHEMES[s]), sum);
         ts_vesicle_free(&v);
         ts_rng_destroy(rng);
@@ -520,14 +519,11 @@ static void check_local(ts_scheme scheme, const scenario *sc)
         }
         if (q % 500 == 499) { /* the caches have the bits of a full recomputation (restart continuations) */
             const size_t n = (size_t)v.m.nv;
-            double *keep = malloc(sizeof(double) * 3 * n);
+            ts_vrec *keep = malloc(sizeof *keep * n); /* area, curv, ebend (and normal, c0, kappa) */
             if (keep) {
-                memcpy(keep, v.area, sizeof(double) * n);
-                memcpy(keep + n, v.curv, sizeof(double) * n);
-                memcpy(keep + 2 * n, v.ebend, sizeof(double) * n);
+                memcpy(keep, v.vr, sizeof *keep * n);
                 CHECK(ts_vesicle_refresh(&v) == 0);
-                CHECK_MSG(memcmp(keep, v.area, sizeof(double) * n) == 0 && memcmp(keep + n, v.curv, sizeof(double) * n) == 0 &&
-                              memcmp(keep + 2 * n, v.ebend, sizeof(double) * n) == 0,
+                CHECK_MSG(memcmp(keep, v.vr, sizeof *keep * n) == 0,
                           "%s %s: move %d: vertex caches differ from a refresh", name, sc->name, q);
                 free(keep);
             }

@@ -44,8 +44,8 @@ static void check_placement(const ts_vesicle *v, const ts_params *p, const char 
         if (s >= p->nspecies) continue;
         count[s]++;
         const ts_species *sp = &v->p.species[s];
-        wrong += v->type[i] != sp->type || v->c0[i] != sp->c0 || v->w[i] != sp->w || v->f[i] != sp->f ||
-                 v->kappa[i] != sp->kappa || v->kappa2[i] != sp->kappa2 || v->adw[i] != sp->adhesion;
+        wrong += v->type[i] != sp->type || v->vr[i].c0 != sp->c0 || v->w[i] != sp->w || v->f[i] != sp->f ||
+                 v->vr[i].kappa != sp->kappa || v->kappa2[i] != sp->kappa2 || v->adw[i] != sp->adhesion;
     }
     int rest = v->m.nv;
     for (int s = 1; s < p->nspecies; s++) {

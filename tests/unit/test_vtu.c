@@ -7,6 +7,7 @@
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
+#include <stddef.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -205,6 +206,14 @@ static bool array_equals(xmlDocPtr doc, const char *name, const void *expect, si
     return ok;
 }
 
+/* Field `offset` (nc doubles) of every vertex record, gathered into out (nc nv doubles). */
+static const double *rec_field(const ts_vesicle *v, size_t offset, int nc, double *out)
+{
+    for (int32_t i = 0; i < v->m.nv; i++)
+        memcpy(out + (size_t)nc * (size_t)i, (const char *)&v->vr[i] + offset, sizeof(double) * (size_t)nc);
+    return out;
+}
+
 static bool host_little_endian(void)
 {
     uint16_t x = 1;
@@ -260,27 +269,27 @@ static void vtu_decodes_to_state(void)
 
     int64_t *idx = malloc(sizeof *idx * nv);
     int32_t *i32 = malloc(sizeof *i32 * nv);
-    double *d = malloc(sizeof *d * (nb + nt > nv ? nb + nt : nv));
+    double *d = malloc(sizeof *d * (nb + nt > 3 * nv ? nb + nt : 3 * nv));
     for (size_t i = 0; i < nv; i++) idx[i] = (int64_t)i;
     CHECK(array_equals(doc, "vertices_idx", idx, 8 * nv));
     for (size_t i = 0; i < nv; i++) i32[i] = v.type[i];
     CHECK(array_equals(doc, "type", i32, 4 * nv));
     for (size_t i = 0; i < nv; i++) i32[i] = v.species[i];
     CHECK(array_equals(doc, "species", i32, 4 * nv));
-    CHECK(array_equals(doc, "spontaneous_curvature", v.c0, 8 * nv));
+    CHECK(array_equals(doc, "spontaneous_curvature", rec_field(&v, offsetof(ts_vrec, c0), 1, d), 8 * nv));
     CHECK(array_equals(doc, "bonding_strength", v.w, 8 * nv));
     CHECK(array_equals(doc, "direct_force", v.f, 8 * nv));
     CHECK(array_equals(doc, "adhesion_strength", v.adw, 8 * nv));
-    CHECK(array_equals(doc, "curvature", v.curv, 8 * nv));
+    CHECK(array_equals(doc, "curvature", rec_field(&v, offsetof(ts_vrec, curv), 1, d), 8 * nv));
     CHECK(array_equals(doc, "second_curvature", v.gauss, 8 * nv));
-    CHECK(array_equals(doc, "bending_modulus", v.kappa, 8 * nv));
+    CHECK(array_equals(doc, "bending_modulus", rec_field(&v, offsetof(ts_vrec, kappa), 1, d), 8 * nv));
     CHECK(array_equals(doc, "second_bending_modulus", v.kappa2, 8 * nv));
-    CHECK(array_equals(doc, "bending_energy", v.ebend, 8 * nv));
-    CHECK(array_equals(doc, "normal", v.normal, 24 * nv));
+    CHECK(array_equals(doc, "bending_energy", rec_field(&v, offsetof(ts_vrec, ebend), 1, d), 8 * nv));
+    CHECK(array_equals(doc, "normal", rec_field(&v, offsetof(ts_vrec, normal), 3, d), 24 * nv));
     CHECK(array_equals(doc, "force", v.fdir, 24 * nv));
-    CHECK(array_equals(doc, "vertex_area", v.area, 8 * nv));
+    CHECK(array_equals(doc, "vertex_area", rec_field(&v, offsetof(ts_vrec, area), 1, d), 8 * nv));
     CHECK(array_equals(doc, "adhesion_energy", v.eadh, 8 * nv));
-    for (size_t i = 0; i < nv; i++) d[i] = v.curv[i] / (2.0 * v.area[i]);
+    for (size_t i = 0; i < nv; i++) d[i] = v.vr[i].curv / (2.0 * v.vr[i].area);
     CHECK(array_equals(doc, "mean_curvature", d, 8 * nv));
     for (size_t c = 0; c < nb + nt; c++) d[c] = c < nb ? v.ebind[c] : 0.0;
     CHECK(array_equals(doc, "bonding_energy", d, 8 * (nb + nt)));
@@ -388,14 +397,14 @@ static void byte_identical_and_nonfinite(void)
     CHECK(ts_vtu_write(a, &v, tape, 99, 3, stderr) == 0);
     CHECK(access(tmp_path("a.vtu.tmp"), F_OK) != 0);
 
-    v.ebend[2] = NAN;
+    v.vr[2].ebend = NAN;
     v.m.x[1][0] = INFINITY;
     CHECK(ts_vtu_write(a, &v, tape, 99, 3, stderr) == 0);
     double *vals = NULL;
     size_t n = 0;
     int nc = 0;
     CHECK(ts_vtu_read_array(a, "bending_energy", &vals, &n, &nc, stderr) == 0);
-    CHECK(vals && n == (size_t)v.m.nv && vals[2] == 0.0 && vals[3] == v.ebend[3]);
+    CHECK(vals && n == (size_t)v.m.nv && vals[2] == 0.0 && vals[3] == v.vr[3].ebend);
     free(vals);
     CHECK(ts_vtu_read_array(a, "Points", &vals, &n, &nc, stderr) == 0);
     CHECK(vals && vals[3] == 0.0 && vals[4] == v.m.x[1][1]);
