@@ -215,6 +215,40 @@ static double now_s(void)
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
+/* The hypervisor's steal time of all the machine's CPUs so far, in seconds (the eighth number of the
+ * "cpu" line of /proc/stat, in clock ticks), and the monotonic wall clock; steal < 0 where /proc/stat
+ * cannot be read or has no steal field. */
+typedef struct {
+    double steal, wall;
+} steal_mark;
+
+static steal_mark steal_now(void)
+{
+    steal_mark m = {-1.0, 0.0};
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    m.wall = (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+    FILE *f = fopen("/proc/stat", "r");
+    if (!f) return m;
+    unsigned long long x[8];
+    const long hz = sysconf(_SC_CLK_TCK);
+    if (fscanf(f, "cpu %llu %llu %llu %llu %llu %llu %llu %llu", &x[0], &x[1], &x[2], &x[3], &x[4], &x[5], &x[6],
+               &x[7]) == 8 &&
+        hz > 0)
+        m.steal = (double)x[7] / (double)hz;
+    fclose(f);
+    return m;
+}
+
+/* Column steal: the CPU time the hypervisor took from the machine between a and b over the wall time
+ * between them (with one benchmark thread on an otherwise idle machine: the share of its core that it
+ * did not get); empty if unknown. */
+static void print_steal(FILE *out, steal_mark a, steal_mark b)
+{
+    if (a.steal >= 0 && b.steal >= 0 && b.wall > a.wall) fprintf(out, ",%.3f", (b.steal - a.steal) / (b.wall - a.wall));
+    else fputc(',', out);
+}
+
 static int cmp_double(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;
@@ -228,7 +262,7 @@ static void print_header(FILE *out)
     for (int r = 1; r < TS_REJ_COUNT; r++) fprintf(out, ",vertex_rej_%s", result_names[r]);
     for (int r = 1; r < TS_REJ_COUNT; r++) fprintf(out, ",flip_rej_%s", result_names[r]);
     fprintf(out, ",peak_rss_kb,clock,compiler,flags,git_revision,kernels,look_ahead,vertex_ns,flip_ns,"
-                 "vertex_ns_off,flip_ns_off,vertex_ns_on,flip_ns_on,on_over_off\n");
+                 "vertex_ns_off,flip_ns_off,vertex_ns_on,flip_ns_on,on_over_off,steal\n");
 }
 
 /* ts_center through ts_vesicle_refresh, then the --look-ahead choice (ab: the timed loop sets it). */
@@ -296,6 +330,7 @@ static int run_case(const options *o, const scenario *sc, int nshell, FILE *out)
     double t_ab[2][2] = {{0, 0}, {0, 0}};         /* by look-ahead off, on */
     const bool ab = o->look_ahead == LOOK_AHEAD_AB;
     const long timed = ab ? 2 * sweeps : sweeps; /* sweeps per repetition */
+    const steal_mark st0 = steal_now();
     for (int r = 0; r < reps; r++) {
         double t0 = now_s();
         if (ab)
@@ -315,6 +350,7 @@ static int run_case(const options *o, const scenario *sc, int nshell, FILE *out)
         /* between repetitions, as the run loop does between outer iterations (not timed) */
         if (center(o, &v) != 0) return 1;
     }
+    const steal_mark st1 = steal_now();
     double sorted[MAX_REPS];
     memcpy(sorted, rate, sizeof(double) * (size_t)reps);
     qsort(sorted, (size_t)reps, sizeof(double), cmp_double);
@@ -333,14 +369,16 @@ static int run_case(const options *o, const scenario *sc, int nshell, FILE *out)
             COMPILER, TS_BENCH_BUILD_TYPE, TS_BENCH_FLAGS, TS_GIT_REVISION, ts_target_kernels());
     if (ab) {
         const double per = 1e9 / ((double)reps * (double)sweeps * nv); /* sweeps per setting */
-        fprintf(out, "ab,%.1f,%.1f,%.1f,%.1f,%.1f,%.1f,%.3f\n", 0.5 * (t_ab[0][0] + t_ab[1][0]) * per,
+        fprintf(out, "ab,%.1f,%.1f,%.1f,%.1f,%.1f,%.1f,%.3f", 0.5 * (t_ab[0][0] + t_ab[1][0]) * per,
                 0.5 * (t_ab[0][1] + t_ab[1][1]) * per, t_ab[0][0] * per, t_ab[0][1] * per, t_ab[1][0] * per,
                 t_ab[1][1] * per, (t_ab[1][0] + t_ab[1][1]) / (t_ab[0][0] + t_ab[0][1]));
     } else if (o->phases) {
         const double per = 1e9 / ((double)reps * (double)sweeps * nv);
-        fprintf(out, "%d,%.1f,%.1f,,,,,\n", v.look_ahead ? 1 : 0, t_phase[0] * per, t_phase[1] * per);
+        fprintf(out, "%d,%.1f,%.1f,,,,,", v.look_ahead ? 1 : 0, t_phase[0] * per, t_phase[1] * per);
     } else
-        fprintf(out, "%d,,,,,,,\n", v.look_ahead ? 1 : 0);
+        fprintf(out, "%d,,,,,,,", v.look_ahead ? 1 : 0);
+    print_steal(out, st0, st1);
+    fputc('\n', out);
     fflush(out);
     ts_vesicle_free(&v);
     ts_rng_destroy(rng);
