@@ -245,8 +245,10 @@ static steal_mark steal_now(void)
  * did not get); empty if unknown. */
 static void print_steal(FILE *out, steal_mark a, steal_mark b)
 {
-    if (a.steal >= 0 && b.steal >= 0 && b.wall > a.wall) fprintf(out, ",%.3f", (b.steal - a.steal) / (b.wall - a.wall));
-    else fputc(',', out);
+    if (a.steal >= 0 && b.steal >= 0 && b.wall > a.wall)
+        fprintf(out, ",%.3f", (b.steal - a.steal) / (b.wall - a.wall));
+    else
+        fputc(',', out);
 }
 
 static int cmp_double(const void *a, const void *b)

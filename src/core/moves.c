@@ -184,8 +184,9 @@ TS_INLINE void vertex_eval4(const ts_vesicle *v, const ts_star_fix *S, const int
     const ts_v4d one = {1.0, 1.0, 1.0, 1.0};
     const ts_v4d curv = ts_v4d_select(nh >= 0.0, one, -one) * hl;
     const ts_v4d ninv = -1.0 / nl;
-    const ts_v4d c0 = {v->vr[vid[q0]].c0, v->vr[vid[q0 + 1]].c0, v->vr[vid[q0 + 2]].c0, v->vr[vid[q0 + 3]].c0};
-    const ts_v4d kappa = {v->vr[vid[q0]].kappa, v->vr[vid[q0 + 1]].kappa, v->vr[vid[q0 + 2]].kappa, v->vr[vid[q0 + 3]].kappa};
+    const ts_vrec *r0 = &v->vr[vid[q0]], *r1 = &v->vr[vid[q0 + 1]], *r2 = &v->vr[vid[q0 + 2]], *r3 = &v->vr[vid[q0 + 3]];
+    const ts_v4d c0 = {r0->c0, r1->c0, r2->c0, r3->c0};
+    const ts_v4d kappa = {r0->kappa, r1->kappa, r2->kappa, r3->kappa};
     const ts_v4d d = curv / area - c0;
     ts_v4d_store(o->area + q0, area);
     ts_v4d_store(o->curv + q0, curv);

@@ -147,7 +147,8 @@ static void active_work_formula(void)
     int tested = 0;
     for (int32_t i = 0; i < v.m.nv && tested < 20; i++) {
         if (!(v.type[i] & TS_TYPE_ACTIVE)) continue;
-        double dx[3] = {0.05 * v.vr[i].normal[0] + 0.02, 0.05 * v.vr[i].normal[1], 0.05 * v.vr[i].normal[2] - 0.01};
+        const double *ni = v.vr[i].normal;
+        double dx[3] = {0.05 * ni[0] + 0.02, 0.05 * ni[1], 0.05 * ni[2] - 0.01};
         ts_move_info info;
         /* u > 1 with dE >= 0 rejects; with dE < 0 accepts; either way info carries dE and work */
         ts_move_result r = ts_move_vertex_by(&v, i, dx, 2.0, &info);

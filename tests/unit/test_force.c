@@ -507,7 +507,8 @@ static void work_of_displacement(void)
         int tested = 0, nonunit = 0, nonnormal = 0, stored = 0;
         for (int32_t i = 0; i < nv && tested < 30; i++) {
             if (v.species[i] != SP_ACTIVE) continue;
-            double dx[3] = {0.04 * v.vr[i].normal[0] + 0.015, 0.04 * v.vr[i].normal[1] - 0.01, 0.04 * v.vr[i].normal[2] + 0.02};
+            const double *n = v.vr[i].normal;
+            double dx[3] = {0.04 * n[0] + 0.015, 0.04 * n[1] - 0.01, 0.04 * n[2] + 0.02};
             double fdir_old[3];
             memcpy(fdir_old, v.fdir[i], sizeof fdir_old);
             ts_move_info info;

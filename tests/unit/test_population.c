@@ -43,7 +43,7 @@ static void converts_the_right_number(void)
     for (int32_t i = 0; i < v.m.nv; i++) {
         if (v.species[i] == 2) {
             wrong += before[i] != 1;       /* only former species-1 vertices convert */
-            wrong += v.vr[i].c0 != 0.4;       /* and take the new species' properties */
+            wrong += v.vr[i].c0 != 0.4;   /* and take the new species' properties */
         }
         if (before[i] == 0) wrong += v.species[i] != 0;
     }

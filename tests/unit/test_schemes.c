@@ -346,7 +346,8 @@ static void mixed_is_circumcentric_where_acute(void)
         }
         /* the cotangent scheme's star sums are rounded to 2^-40 (geometry.h), the mixed one's are not:
          * equal means equal to 1e-11 relative (a few units of that rounding) */
-        bool eq = fabs(v.vr[i].area - area[i]) <= 1e-11 * area[i] && fabs(v.vr[i].curv - curv[i]) <= 1e-11 * fabs(curv[i]);
+        bool eq = fabs(v.vr[i].area - area[i]) <= 1e-11 * area[i] &&
+                  fabs(v.vr[i].curv - curv[i]) <= 1e-11 * fabs(curv[i]);
         if (obtuse) differ += !eq, obtuse_same += eq;
         else same++, bad += !eq;
     }
@@ -384,7 +385,8 @@ static void obtuse_star(void)
         fprintf(stderr, "  %-15s vertex next to an edge: A_a %.3f A_b %.3f min A_i %.3f min E_i %.3f E %.2f\n",
                 ts_scheme_name(SCHEMES[s]), v.vr[a].area, v.vr[b].area, amin, emin, e.bending);
         if (SCHEMES[s] == TS_SCHEME_COTAN) {
-            CHECK_MSG(v.vr[a].area < 0 && v.vr[b].area < 0 && emin < 0, "the circumcentric area did not fail as expected");
+            CHECK_MSG(v.vr[a].area < 0 && v.vr[b].area < 0 && emin < 0,
+                      "the circumcentric area did not fail as expected");
         } else {
             CHECK_MSG(amin > 0 && emin >= 0, "%s: a vertex area or bending energy is not positive",
                       ts_scheme_name(SCHEMES[s]));
