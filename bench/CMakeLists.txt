@@ -2,7 +2,7 @@
 # Benchmark program (option TS_BUILD_BENCHMARKS). Not a test: ctest only runs a smoke case that keeps
 # it building and running; timings are never asserted. See docs/performance.md.
 add_executable(ts_bench ts_bench.c)
-target_link_libraries(ts_bench PRIVATE ts_core)
+target_link_libraries(ts_bench PRIVATE ts_io ts_core)
 
 # Record how the core was compiled in every CSV row.
 if(CMAKE_BUILD_TYPE)
@@ -30,4 +30,8 @@ if(TS_BUILD_TESTS OR BUILD_TESTING)
                                          --warmup 4)
   set_tests_properties(bench.smoke_pair PROPERTIES LABELS "bench"
                        PASS_REGULAR_EXPRESSION "passive,3,4,median,[0-9]+,4(,[0-9.]+)+,[0-9a-f]")
+  # snapshot writes: a row with times, the file's size, its ASCII size and their ratio below 1
+  add_test(NAME bench.smoke_vtu COMMAND ts_bench --vtu 2 --scenario vicsek --nshell 4 --warmup 2)
+  set_tests_properties(bench.smoke_vtu PROPERTIES LABELS "bench" ENVIRONMENT "TMPDIR=${CMAKE_CURRENT_BINARY_DIR}"
+                       PASS_REGULAR_EXPRESSION "vicsek,4,82,2,[0-9.]+,[0-9.]+,[0-9.]+,[0-9.]+,[0-9]+,[0-9]+,0\\.[0-9]+,[0-9a-f]")
 endif()

@@ -16,6 +16,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
 #include <sys/types.h>
 #include <sys/wait.h>
 #include <time.h>
@@ -28,6 +29,7 @@
 #include "target.h"
 #include "ts_version.h"
 #include "vesicle.h"
+#include "vtu.h"
 
 #ifndef TS_BENCH_FLAGS
 #define TS_BENCH_FLAGS "unknown"
@@ -201,6 +203,7 @@ typedef struct options {
                            * off and on in turn, sweep by sweep */
     bool phases;          /* time the vertex moves and the flips of each sweep apart */
     int pair;             /* > 0: run_pair with this second nshell */
+    int vtu;              /* > 0: run_vtu, timing this many snapshot writes */
 } options;
 
 /* The clock of the timed loops: by default the CPU time of this thread, so that a shared machine
@@ -463,6 +466,132 @@ static int run_pair(const options *o, const scenario *sc, int nshell, FILE *out)
     return 0;
 }
 
+/* ---- --vtu K: the cost and size of a VTU snapshot (issue 5, "output does not dominate") ------- */
+
+/* The DataArrays of a written file, in document order: their names, types and the length of their
+ * encoded text. */
+typedef struct {
+    int n;
+    char name[32][64];
+    char type[32][16];
+    size_t text_len[32];
+    int field; /* 0: collecting names, 1: types and text */
+} vtu_arrays;
+
+static int collect_array(void *ctx, const char *value, const char *text)
+{
+    vtu_arrays *a = ctx;
+    if (a->field == 0) {
+        if (a->n == 32) return 1;
+        snprintf(a->name[a->n++], sizeof a->name[0], "%s", value ? value : "");
+    } else {
+        if (a->n == 32) return 1;
+        snprintf(a->type[a->n], sizeof a->type[0], "%s", value ? value : "");
+        a->text_len[a->n++] = text ? strlen(text) : 0;
+    }
+    return 0;
+}
+
+/* Bytes of the file at path if every DataArray held its values as ASCII text, as the field's
+ * simulator writes them (%.17e for reals, decimal integers, one separator after each value), the
+ * rest of the file unchanged. Returns 0 and sets *ascii, or 1. */
+static int ascii_size(const char *path, long file_bytes, double *ascii)
+{
+    ts_vtu_reader *r = NULL;
+    if (ts_vtu_open(&r, path, stderr) != TS_VTU_OK) return 1;
+    vtu_arrays a = {.n = 0, .field = 0};
+    int rc = ts_vtu_each_element(r, "DataArray", "Name", collect_array, &a, NULL, stderr);
+    const int n = a.n;
+    a.n = 0;
+    a.field = 1;
+    if (rc == TS_VTU_OK) rc = ts_vtu_each_element(r, "DataArray", "type", collect_array, &a, NULL, stderr);
+    if (rc != TS_VTU_OK || a.n != n) {
+        ts_vtu_close(r);
+        fprintf(stderr, "ts_bench: %s: cannot list its arrays\n", path);
+        return 1;
+    }
+    double bytes = (double)file_bytes;
+    for (int i = 0; i < n && rc == 0; i++) {
+        double *x = NULL;
+        size_t nt = 0;
+        int nc = 0;
+        if (ts_vtu_array(r, a.name[i], &x, &nt, &nc, stderr) != TS_VTU_OK) {
+            rc = 1;
+            break;
+        }
+        const bool real = !strncmp(a.type[i], "Float", 5);
+        char buf[64];
+        bytes -= (double)a.text_len[i];
+        for (size_t k = 0; k < nt * (size_t)nc; k++)
+            bytes += 1 + (real ? snprintf(buf, sizeof buf, "%.17e", x[k])
+                               : snprintf(buf, sizeof buf, "%lld", (long long)x[k]));
+        free(x);
+    }
+    ts_vtu_close(r);
+    *ascii = bytes;
+    return rc;
+}
+
+/* Write o->vtu snapshots of a case's vesicle (after its warm-up, 5 sweeps between writes) into a
+ * temporary folder, as the run loop writes them (fsync and rename included), and print one row:
+ * wall-clock milliseconds per write (median, min, max), the CPU milliseconds (median), the size of
+ * the last file and what it would be with ASCII arrays. Returns 0 on success. */
+static int run_vtu(const options *o, const scenario *sc, int nshell, FILE *out)
+{
+    ts_vesicle v;
+    ts_rng *rng;
+    if (prepare_case(o, sc, nshell, &v, &rng) != 0) return 1;
+    const char *tmp = getenv("TMPDIR");
+    char dir[4096];
+    snprintf(dir, sizeof dir, "%s/ts_bench_vtu.XXXXXX", tmp && *tmp ? tmp : "/tmp");
+    char path[4200];
+    int rc = 0;
+    if (!mkdtemp(dir)) {
+        fprintf(stderr, "ts_bench: cannot create a folder %s: %s\n", dir, strerror(errno));
+        rc = 1;
+    }
+    snprintf(path, sizeof path, "%s/timestep_000000.vtu", dir);
+    double wall[MAX_REPS], cpu[MAX_REPS];
+    struct stat st = {0};
+    for (int k = 0; k < o->vtu && rc == 0; k++) {
+        for (int s = 0; s < 5; s++) ts_sweep(&v, rng);
+        struct timespec w0, w1, c0, c1;
+        clock_gettime(CLOCK_MONOTONIC, &w0);
+        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c0);
+        if (ts_vtu_write(path, &v, "# ts_bench --vtu\n", o->seed, k, stderr) != TS_VTU_OK) rc = 1;
+        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c1);
+        clock_gettime(CLOCK_MONOTONIC, &w1);
+        wall[k] = 1e3 * ((double)(w1.tv_sec - w0.tv_sec) + 1e-9 * (double)(w1.tv_nsec - w0.tv_nsec));
+        cpu[k] = 1e3 * ((double)(c1.tv_sec - c0.tv_sec) + 1e-9 * (double)(c1.tv_nsec - c0.tv_nsec));
+    }
+    double ascii = 0;
+    if (rc == 0 && stat(path, &st) != 0) {
+        fprintf(stderr, "ts_bench: %s: %s\n", path, strerror(errno));
+        rc = 1;
+    }
+    if (rc == 0) rc = ascii_size(path, (long)st.st_size, &ascii);
+    if (rc == 0) {
+        qsort(wall, (size_t)o->vtu, sizeof(double), cmp_double);
+        qsort(cpu, (size_t)o->vtu, sizeof(double), cmp_double);
+        const int m = o->vtu / 2;
+        const double wmed = o->vtu % 2 ? wall[m] : 0.5 * (wall[m - 1] + wall[m]);
+        const double cmed = o->vtu % 2 ? cpu[m] : 0.5 * (cpu[m - 1] + cpu[m]);
+        if (o->header)
+            fprintf(out, "scenario,nshell,N,writes,write_ms_median,write_ms_min,write_ms_max,write_cpu_ms_median,"
+                         "bytes,ascii_bytes,bytes_over_ascii,git_revision\n");
+        fprintf(out, "%s,%d,%d,%d,%.2f,%.2f,%.2f,%.2f,%lld,%.0f,%.3f,%s\n", sc->name, nshell, v.m.nv, o->vtu, wmed,
+                wall[0], wall[o->vtu - 1], cmed, (long long)st.st_size, ascii, (double)st.st_size / ascii,
+                TS_GIT_REVISION);
+        fflush(out);
+    }
+    unlink(path);
+    if (dir[0] && rmdir(dir) != 0 && errno != ENOENT)
+        fprintf(stderr, "ts_bench: cannot remove %s: %s\n", dir, strerror(errno));
+    ts_vesicle_free(&v);
+    ts_rng_destroy(rng);
+    return rc;
+}
+
 /* Run a case in a child process (its own peak RSS), or in this one. */
 static int dispatch(const options *o, const scenario *sc, int nshell, FILE *out)
 {
@@ -511,13 +640,16 @@ static void usage(FILE *f)
             "                    vertex_ns, flip_ns: ns per vertex per sweep; two more clock reads a sweep)\n"
             "  --pair N2         one scenario at --nshell and at N2 in one process, in turns of equal\n"
             "                    vertex attempts: their costs per vertex per sweep and the ratio (the\n"
-            "                    flatness target), a row per repetition and one of medians; own columns\n",
+            "                    flatness target), a row per repetition and one of medians; own columns\n"
+            "  --vtu K           write K VTU snapshots of one scenario and size (default: active, nshell 30)\n"
+            "                    into a temporary folder (TMPDIR or /tmp), 5 sweeps apart, as a run writes\n"
+            "                    them: wall and CPU ms per write, bytes, and bytes with ASCII arrays; own columns\n",
             MAX_REPS, TS_LOOK_AHEAD_MIN_NV);
 }
 
 int main(int argc, char **argv)
 {
-    options o = {NULL, 0, 5, 0, -1, 1, false, true, true, NULL, -1, false, 0};
+    options o = {NULL, 0, 5, 0, -1, 1, false, true, true, NULL, -1, false, 0, 0};
     for (int a = 1; a < argc; a++) {
         const char *k = argv[a];
         const char *val = a + 1 < argc ? argv[a + 1] : NULL;
@@ -537,6 +669,7 @@ int main(int argc, char **argv)
         else if (val && !strcmp(k, "--seed")) o.seed = strtoull(val, NULL, 10), a++;
         else if (val && !strcmp(k, "--csv")) o.csv = val, a++;
         else if (val && !strcmp(k, "--pair")) o.pair = atoi(val), a++;
+        else if (val && !strcmp(k, "--vtu")) o.vtu = atoi(val), a++;
         else if (val && !strcmp(k, "--look-ahead") &&
                  (!strcmp(val, "on") || !strcmp(val, "off") || !strcmp(val, "auto") || !strcmp(val, "ab")))
             o.look_ahead = !strcmp(val, "on") ? 1 : !strcmp(val, "off") ? 0 : !strcmp(val, "ab") ? LOOK_AHEAD_AB : -1, a++;
@@ -545,6 +678,10 @@ int main(int argc, char **argv)
             usage(stderr);
             return 2;
         }
+    }
+    if (o.vtu && !o.smoke) {
+        if (!o.scenario) o.scenario = "active";
+        if (!o.nshell) o.nshell = 30;
     }
     if (o.smoke) {
         o.nshell = 3;
@@ -577,6 +714,18 @@ int main(int argc, char **argv)
             fprintf(stderr, "ts_bench: cannot open %s: %s\n", o.csv, strerror(errno));
             return 1;
         }
+    }
+    if (o.vtu) {
+        if (o.vtu < 1 || o.vtu > MAX_REPS || o.pair || nsc != 1) {
+            fprintf(stderr, "ts_bench: --vtu K needs 1 <= K <= %d, one --scenario and no --pair\n", MAX_REPS);
+            if (out != stdout) fclose(out);
+            return 2;
+        }
+        int rc = 0;
+        for (int s = 0; s < NSCENARIOS; s++)
+            if (selected(o.scenario, s)) rc = run_vtu(&o, &scenarios[s].sc, o.nshell, out);
+        if (out != stdout) fclose(out);
+        return rc ? 1 : 0;
     }
     if (o.pair) {
         if (o.pair < 1 || o.nshell < 1 || o.pair == o.nshell || nsc != 1) {
