@@ -39,6 +39,8 @@
 #endif
 
 #define MAX_REPS 64
+#define TS_STR_(x) #x
+#define TS_STR(x) TS_STR_(x)
 #define LOOK_AHEAD_AB 2
 
 #if defined(__clang__)
@@ -669,7 +671,7 @@ int main(int argc, char **argv)
         else if (val && !strcmp(k, "--seed")) o.seed = strtoull(val, NULL, 10), a++;
         else if (val && !strcmp(k, "--csv")) o.csv = val, a++;
         else if (val && !strcmp(k, "--pair")) o.pair = atoi(val), a++;
-        else if (val && !strcmp(k, "--vtu")) o.vtu = atoi(val), a++;
+        else if (val && !strcmp(k, "--vtu")) o.vtu = atoi(val) > 0 ? atoi(val) : -1, a++;
         else if (val && !strcmp(k, "--look-ahead") &&
                  (!strcmp(val, "on") || !strcmp(val, "off") || !strcmp(val, "auto") || !strcmp(val, "ab")))
             o.look_ahead = !strcmp(val, "on") ? 1 : !strcmp(val, "off") ? 0 : !strcmp(val, "ab") ? LOOK_AHEAD_AB : -1, a++;
@@ -715,29 +717,20 @@ int main(int argc, char **argv)
             return 1;
         }
     }
-    if (o.vtu) {
-        if (o.vtu < 1 || o.vtu > MAX_REPS || o.pair || nsc != 1) {
-            fprintf(stderr, "ts_bench: --vtu K needs 1 <= K <= %d, one --scenario and no --pair\n", MAX_REPS);
-            if (out != stdout) fclose(out);
-            return 2;
-        }
-        int rc = 0;
-        for (int s = 0; s < NSCENARIOS; s++)
-            if (selected(o.scenario, s)) rc = run_vtu(&o, &scenarios[s].sc, o.nshell, out);
+    /* the modes of one scenario and size: --vtu, --pair */
+    const char *bad = NULL;
+    if (o.vtu && (o.vtu < 1 || o.vtu > MAX_REPS || o.pair || nsc != 1))
+        bad = "--vtu K needs 1 <= K <= " TS_STR(MAX_REPS) ", one --scenario and no --pair";
+    else if (o.pair && (o.pair < 1 || o.nshell < 1 || o.pair == o.nshell || nsc != 1))
+        bad = "--pair N2 needs --nshell N (N != N2, both >= 1) and one --scenario";
+    if (bad || o.vtu || o.pair) {
+        int rc = bad ? 2 : 0;
+        if (bad) fprintf(stderr, "ts_bench: %s\n", bad);
+        for (int s = 0; s < NSCENARIOS && !bad; s++)
+            if (selected(o.scenario, s))
+                rc = (o.vtu ? run_vtu : run_pair)(&o, &scenarios[s].sc, o.nshell, out) ? 1 : 0;
         if (out != stdout) fclose(out);
-        return rc ? 1 : 0;
-    }
-    if (o.pair) {
-        if (o.pair < 1 || o.nshell < 1 || o.pair == o.nshell || nsc != 1) {
-            fprintf(stderr, "ts_bench: --pair N2 needs --nshell N (N != N2, both >= 1) and one --scenario\n");
-            if (out != stdout) fclose(out);
-            return 2;
-        }
-        int rc = 0;
-        for (int s = 0; s < NSCENARIOS; s++)
-            if (selected(o.scenario, s)) rc = run_pair(&o, &scenarios[s].sc, o.nshell, out);
-        if (out != stdout) fclose(out);
-        return rc ? 1 : 0;
+        return rc;
     }
     if (o.header) print_header(out);
     static const int sizes[] = {10, 20, 30, 100};
