@@ -262,6 +262,13 @@ static int cmp_double(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
+/* Sort x[0 .. n) in place (n >= 1) and return its median. */
+static double median_sort(double *x, int n)
+{
+    qsort(x, (size_t)n, sizeof(double), cmp_double);
+    return n % 2 ? x[n / 2] : 0.5 * (x[n / 2 - 1] + x[n / 2]);
+}
+
 static void print_header(FILE *out)
 {
     fprintf(out, "scenario,nshell,N,sweeps_per_rep,reps,sweeps_per_s_median,sweeps_per_s_min,sweeps_per_s_max,"
@@ -360,8 +367,7 @@ static int run_case(const options *o, const scenario *sc, int nshell, FILE *out)
     const steal_mark st1 = steal_now();
     double sorted[MAX_REPS];
     memcpy(sorted, rate, sizeof(double) * (size_t)reps);
-    qsort(sorted, (size_t)reps, sizeof(double), cmp_double);
-    double median = reps % 2 ? sorted[reps / 2] : 0.5 * (sorted[reps / 2 - 1] + sorted[reps / 2]);
+    const double median = median_sort(sorted, reps);
     const ts_counters *c = &v.count;
     double va = c->vertex_attempts ? 1.0 / (double)c->vertex_attempts : 0.0;
     double fa = c->flip_attempts ? 1.0 / (double)c->flip_attempts : 0.0;
@@ -452,11 +458,7 @@ static int run_pair(const options *o, const scenario *sc, int nshell, FILE *out)
     /* medians, each column on its own */
     double *cols[] = {cost[0], cost[1], ratio, phase[0][0], phase[0][1], phase[1][0], phase[1][1], eval[0], eval[1]};
     double med[9];
-    for (int c = 0; c < 9; c++) {
-        qsort(cols[c], (size_t)o->reps, sizeof(double), cmp_double);
-        const int m = o->reps / 2;
-        med[c] = o->reps % 2 ? cols[c][m] : 0.5 * (cols[c][m - 1] + cols[c][m]);
-    }
+    for (int c = 0; c < 9; c++) med[c] = median_sort(cols[c], o->reps);
     fprintf(out, "%s,%d,%d,median,%ld,%ld,%.1f,%.1f,%.3f,%.1f,%.1f,%.1f,%.1f,%.5f,%.5f,%s\n", sc->name, ns[0], ns[1],
             turns * block, turns, med[0], med[1], med[2], med[3], med[4], med[5], med[6], med[7], med[8],
             TS_GIT_REVISION);
@@ -471,26 +473,30 @@ static int run_pair(const options *o, const scenario *sc, int nshell, FILE *out)
 /* ---- --vtu K: the cost and size of a VTU snapshot (issue 5, "output does not dominate") ------- */
 
 /* The DataArrays of a written file, in document order: their names, types and the length of their
- * encoded text. */
+ * encoded text (two passes of ts_vtu_each_element, which fill n and nt). */
+#define VTU_MAX_ARRAYS 32
 typedef struct {
-    int n;
-    char name[32][64];
-    char type[32][16];
-    size_t text_len[32];
-    int field; /* 0: collecting names, 1: types and text */
+    int n, nt;
+    char name[VTU_MAX_ARRAYS][64];
+    char type[VTU_MAX_ARRAYS][16];
+    size_t text_len[VTU_MAX_ARRAYS];
 } vtu_arrays;
 
-static int collect_array(void *ctx, const char *value, const char *text)
+static int collect_name(void *ctx, const char *value, const char *text)
 {
     vtu_arrays *a = ctx;
-    if (a->field == 0) {
-        if (a->n == 32) return 1;
-        snprintf(a->name[a->n++], sizeof a->name[0], "%s", value ? value : "");
-    } else {
-        if (a->n == 32) return 1;
-        snprintf(a->type[a->n], sizeof a->type[0], "%s", value ? value : "");
-        a->text_len[a->n++] = text ? strlen(text) : 0;
-    }
+    (void)text;
+    if (a->n == VTU_MAX_ARRAYS) return 1;
+    snprintf(a->name[a->n++], sizeof a->name[0], "%s", value ? value : "");
+    return 0;
+}
+
+static int collect_type(void *ctx, const char *value, const char *text)
+{
+    vtu_arrays *a = ctx;
+    if (a->nt == VTU_MAX_ARRAYS) return 1;
+    snprintf(a->type[a->nt], sizeof a->type[0], "%s", value ? value : "");
+    a->text_len[a->nt++] = text ? strlen(text) : 0;
     return 0;
 }
 
@@ -501,13 +507,11 @@ static int ascii_size(const char *path, long file_bytes, double *ascii)
 {
     ts_vtu_reader *r = NULL;
     if (ts_vtu_open(&r, path, stderr) != TS_VTU_OK) return 1;
-    vtu_arrays a = {.n = 0, .field = 0};
-    int rc = ts_vtu_each_element(r, "DataArray", "Name", collect_array, &a, NULL, stderr);
+    vtu_arrays a = {.n = 0, .nt = 0};
+    int rc = ts_vtu_each_element(r, "DataArray", "Name", collect_name, &a, NULL, stderr);
+    if (rc == TS_VTU_OK) rc = ts_vtu_each_element(r, "DataArray", "type", collect_type, &a, NULL, stderr);
     const int n = a.n;
-    a.n = 0;
-    a.field = 1;
-    if (rc == TS_VTU_OK) rc = ts_vtu_each_element(r, "DataArray", "type", collect_array, &a, NULL, stderr);
-    if (rc != TS_VTU_OK || a.n != n) {
+    if (rc != TS_VTU_OK || a.nt != n) {
         ts_vtu_close(r);
         fprintf(stderr, "ts_bench: %s: cannot list its arrays\n", path);
         return 1;
@@ -546,13 +550,15 @@ static int run_vtu(const options *o, const scenario *sc, int nshell, FILE *out)
     const char *tmp = getenv("TMPDIR");
     char dir[4096];
     snprintf(dir, sizeof dir, "%s/ts_bench_vtu.XXXXXX", tmp && *tmp ? tmp : "/tmp");
-    char path[4200];
-    int rc = 0;
     if (!mkdtemp(dir)) {
         fprintf(stderr, "ts_bench: cannot create a folder %s: %s\n", dir, strerror(errno));
-        rc = 1;
+        ts_vesicle_free(&v);
+        ts_rng_destroy(rng);
+        return 1;
     }
+    char path[4200];
     snprintf(path, sizeof path, "%s/timestep_000000.vtu", dir);
+    int rc = 0;
     double wall[MAX_REPS], cpu[MAX_REPS];
     struct stat st = {0};
     for (int k = 0; k < o->vtu && rc == 0; k++) {
@@ -573,11 +579,7 @@ static int run_vtu(const options *o, const scenario *sc, int nshell, FILE *out)
     }
     if (rc == 0) rc = ascii_size(path, (long)st.st_size, &ascii);
     if (rc == 0) {
-        qsort(wall, (size_t)o->vtu, sizeof(double), cmp_double);
-        qsort(cpu, (size_t)o->vtu, sizeof(double), cmp_double);
-        const int m = o->vtu / 2;
-        const double wmed = o->vtu % 2 ? wall[m] : 0.5 * (wall[m - 1] + wall[m]);
-        const double cmed = o->vtu % 2 ? cpu[m] : 0.5 * (cpu[m - 1] + cpu[m]);
+        const double wmed = median_sort(wall, o->vtu), cmed = median_sort(cpu, o->vtu);
         if (o->header)
             fprintf(out, "scenario,nshell,N,writes,write_ms_median,write_ms_min,write_ms_max,write_cpu_ms_median,"
                          "bytes,ascii_bytes,bytes_over_ascii,git_revision\n");
@@ -587,7 +589,7 @@ static int run_vtu(const options *o, const scenario *sc, int nshell, FILE *out)
         fflush(out);
     }
     unlink(path);
-    if (dir[0] && rmdir(dir) != 0 && errno != ENOENT)
+    if (rmdir(dir) != 0)
         fprintf(stderr, "ts_bench: cannot remove %s: %s\n", dir, strerror(errno));
     ts_vesicle_free(&v);
     ts_rng_destroy(rng);
