@@ -53,6 +53,8 @@ typedef struct ts_vrec {
     double c0;             /* spontaneous curvature (a property, likewise) */
 } ts_vrec;
 _Static_assert(sizeof(ts_vrec) == 64, "ts_vrec is one cache line");
+/* Doubles from one vertex record to the next: the stride of one field read or written as an array. */
+#define TS_VREC_STRIDE (sizeof(ts_vrec) / sizeof(double))
 
 typedef struct ts_vesicle {
     ts_mesh m;

@@ -131,7 +131,7 @@ static void w_f64(wbuf *b, double x)
     w_u64(b, u);
 }
 
-/* n doubles, stride apart (1: an array; sizeof(ts_vrec) / 8: one field of the vertex records) */
+/* n doubles, stride apart (1: an array; TS_VREC_STRIDE: one field of the vertex records) */
 static void w_f64s_every(wbuf *b, const double *x, size_t n, size_t stride)
 {
     for (size_t i = 0; i < n; i++) w_f64(b, x[i * stride]);
@@ -497,7 +497,7 @@ int ts_restart_encode(const ts_vesicle *v, const ts_rng *rng, const ts_restart_m
     s = w_begin(&b, "VPRP");
     w_bytes(&b, v->species, nv);
     w_bytes(&b, v->type, nv);
-    const size_t rec = sizeof(ts_vrec) / sizeof(double);
+    const size_t rec = TS_VREC_STRIDE;
     w_f64s_every(&b, &v->vr[0].c0, nv, rec);
     w_f64s(&b, v->w, nv);
     w_f64s(&b, v->f, nv);
@@ -1166,7 +1166,7 @@ static int decode(const rd *r, const sect *S, ts_vesicle *v, ts_rng *rng, ts_res
     memcpy(v->species, o, unv);
     memcpy(v->type, o + unv, unv);
     o += 2 * unv;
-    const size_t rec = sizeof(ts_vrec) / sizeof(double);
+    const size_t rec = TS_VREC_STRIDE;
     double *arrays[6] = {&v->vr[0].c0, v->w, v->f, &v->vr[0].kappa, v->kappa2, v->adw};
     const size_t stride[6] = {rec, 1, 1, rec, 1, 1};
     for (int k = 0; k < 6; k++) {

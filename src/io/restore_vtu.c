@@ -745,7 +745,7 @@ static int read_point_data(rctx *c)
     free(a);
     if (rc) return rc;
 
-    const size_t rec = sizeof(ts_vrec) / sizeof(double);
+    const size_t rec = TS_VREC_STRIDE;
     const struct {
         const char *name;
         double *dst;

@@ -283,7 +283,7 @@ static void src_fill(vtu_src *s, size_t first, size_t n, uint8_t *out)
     }
     case SRC_REC: { /* data: the field in record 0; value k is component k % ncomp of record k / ncomp */
         const double *d = s->data;
-        const size_t rec = sizeof(ts_vrec) / sizeof(double), nc = (size_t)s->ncomp;
+        const size_t rec = TS_VREC_STRIDE, nc = (size_t)s->ncomp;
         for (size_t i = 0; i < n; i++) {
             const size_t k = first + i;
             st_f64(out + 8 * i, d ? d[(k / nc) * rec + k % nc] : 0.0);
