@@ -49,6 +49,11 @@ double ts_energy_binding(const ts_vesicle *v, int32_t a, int32_t b);
 /* Adhesion energy of vertex i if it were at position z (x, y, z). 0 unless adhesion is on. */
 double ts_energy_adhesion(const ts_vesicle *v, int32_t i, const double x[3]);
 
+/* True if vertex i at position x counts as adhered: adhesion is on, i has the adhesive type bit and x is
+ * inside the well of the adhesion model (the test ts_energy_adhesion applies before it gives an energy:
+ * |d| < dz for the step, sphere and cylinder models, 0 <= d <= dz for the parabolic one). */
+bool ts_energy_adhered(const ts_vesicle *v, int32_t i, const double x[3]);
+
 /* True if position x is below the hard adhesion floor (only with adhesion_switch). */
 bool ts_energy_below_floor(const ts_vesicle *v, const double x[3]);
 
