@@ -18,26 +18,34 @@ static double substrate_distance(const ts_params *p, const double x[3])
     return sqrt(x[0] * x[0] + dz * dz) - p->adhesion_radius; /* cylinder, axis along y */
 }
 
-double ts_energy_adhesion(const ts_vesicle *v, int32_t i, const double x[3])
+bool ts_energy_adhered(const ts_vesicle *v, int32_t i, const double x[3])
 {
     const ts_params *p = &v->p;
-    if (!p->adhesion_on || !(v->type[i] & TS_TYPE_ADHESIVE)) return 0.0;
-    double dz = p->adhesion_cutoff;
+    if (!p->adhesion_on || !(v->type[i] & TS_TYPE_ADHESIVE)) return false;
+    const double dz = p->adhesion_cutoff;
     switch (p->adhesion_model) {
     case TS_ADH_STEP: /* FIX D4: fabs on the real distance, so the cutoff is dz itself */
-        return fabs(x[2] - p->z_adhesion) < dz ? -v->adw[i] : 0.0;
-    case TS_ADH_PARABOLIC: { /* FIX D5: -ad_w (1 - (d/dz)^2) on 0 <= d <= dz */
-        double d = x[2] - p->z_adhesion;
-        if (d < 0 || d > dz) return 0.0;
-        double u = d / dz;
-        return -v->adw[i] * (1.0 - u * u);
+        return fabs(x[2] - p->z_adhesion) < dz;
+    case TS_ADH_PARABOLIC: { /* FIX D5: the well 0 <= d <= dz */
+        const double d = x[2] - p->z_adhesion;
+        return !(d < 0 || d > dz);
     }
     case TS_ADH_SPHERE:
     case TS_ADH_CYLINDER:
-        return fabs(substrate_distance(p, x)) < dz ? -v->adw[i] : 0.0;
+        return fabs(substrate_distance(p, x)) < dz;
     default:
-        return 0.0;
+        return false;
     }
+}
+
+double ts_energy_adhesion(const ts_vesicle *v, int32_t i, const double x[3])
+{
+    if (!ts_energy_adhered(v, i, x)) return 0.0;
+    if (v->p.adhesion_model == TS_ADH_PARABOLIC) { /* FIX D5: -ad_w (1 - (d/dz)^2) in the well */
+        const double u = (x[2] - v->p.z_adhesion) / v->p.adhesion_cutoff;
+        return -v->adw[i] * (1.0 - u * u);
+    }
+    return -v->adw[i];
 }
 
 bool ts_energy_below_floor(const ts_vesicle *v, const double x[3])
