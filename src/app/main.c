@@ -421,7 +421,7 @@ static int run(const ts_cli *cli, ts_tape *tape)
     /* A fresh run writes its restart file at once and before any other output, so that a kill at any
      * moment leaves either nothing or a state to continue from (never outputs without dump.bin). */
     if (!continuing && (status = checkpoint_write(dump_path, &v, rng, &meta, 0, 0, &v.count)) != 0) goto out;
-    if (v.p.iterations > 0 && ts_stats_open(&stats, stats_path, continuing, stderr) != 0) {
+    if (v.p.iterations > 0 && ts_stats_open(&stats, stats_path, &v.p, continuing, stderr) != 0) {
         status = TS_EXIT_IO;
         goto out;
     }

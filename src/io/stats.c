@@ -36,15 +36,36 @@ static void msg(FILE *err, const char *path, const char *what, int e)
     if (err) fprintf(err, "%s: error: %s%s%s\n", path, what, e ? ": " : "", e ? strerror(e) : "");
 }
 
-size_t ts_stats_header(char *buf, size_t size)
-{
-    size_t len = 0;
+/* snprintf into buf + len, accumulating the length needed in len (buf may be NULL with size 0). */
 #define ADD(...)                                                                          \
     do {                                                                                  \
         int k_ = snprintf(len < size ? buf + len : NULL, len < size ? size - len : 0,     \
                           __VA_ARGS__);                                                   \
         if (k_ > 0) len += (size_t)k_;                                                    \
     } while (0)
+
+/* Number of species whose pair columns the header of p has (0 without p). */
+static int header_species(const ts_params *p)
+{
+    if (!p) return 0;
+    return p->nspecies < 0 ? 0 : (p->nspecies > TS_MAX_SPECIES ? TS_MAX_SPECIES : p->nspecies);
+}
+
+size_t ts_stats_measures_header(const ts_params *p, char *buf, size_t size)
+{
+    size_t len = 0;
+    if (size) buf[0] = '\0';
+    ADD(",cmc_clusters_multi,cmc_weighted_mean_cluster_size,cmc_largest_share,boundary_length,lbar_p,S");
+    const int ns = header_species(p);
+    for (int a = 1; a < ns; a++)
+        for (int b = a + 1; b < ns; b++) ADD(",S_%s_%s", p->species[a].name, p->species[b].name);
+    ADD(",adhered_fraction,E_bending_bare,E_bending_cmc");
+    return len;
+}
+
+size_t ts_stats_header(const ts_params *p, char *buf, size_t size)
+{
+    size_t len = 0;
     if (size) buf[0] = '\0';
     ADD("%s", leading_columns);
     static const char *const moves[2] = {"vertex", "flip"};
@@ -52,16 +73,17 @@ size_t ts_stats_header(char *buf, size_t size)
         ADD(",%s_attempts,%s_accepted", moves[m], moves[m]);
         for (int c = 1; c < TS_REJ_COUNT; c++) ADD(",%s_rej_%s", moves[m], cause_names[c]);
     }
-    ADD(",wall_seconds");
-#undef ADD
+    len += ts_stats_measures_header(p, len < size ? buf + len : NULL, len < size ? size - len : 0);
+    ADD(",wall_seconds"); /* last: the only column besides Epoch that depends on the wall clock */
     return len;
 }
+#undef ADD
 
-static char *header_string(void)
+static char *header_string(const ts_params *p)
 {
-    size_t n = ts_stats_header(NULL, 0);
+    size_t n = ts_stats_header(p, NULL, 0);
     char *h = malloc(n + 1);
-    if (h) ts_stats_header(h, n + 1);
+    if (h) ts_stats_header(p, h, n + 1);
     return h;
 }
 
@@ -118,11 +140,12 @@ static int check_existing(ts_stats *s, const char *header, long size, FILE *err)
     return 0;
 }
 
-int ts_stats_open(ts_stats *s, const char *path, bool append, FILE *err)
+int ts_stats_open(ts_stats *s, const char *path, const ts_params *p, bool append, FILE *err)
 {
     memset(s, 0, sizeof *s);
+    s->nspecies = header_species(p);
     size_t n = strlen(path) + 1;
-    char *header = header_string();
+    char *header = header_string(p);
     s->path = malloc(n);
     if (!s->path || !header) {
         free(header);
@@ -169,6 +192,22 @@ static void put_real(FILE *fp, double x)
     else fprintf(fp, ",%.17g", x);
 }
 
+void ts_stats_measures_put(FILE *fp, int nspecies, const ts_measures *m)
+{
+    fprintf(fp, ",%" PRId32, m->nclusters_multi);
+    put_real(fp, m->cl.weight_mean);
+    put_real(fp, m->largest_share);
+    put_real(fp, m->boundary_total);
+    put_real(fp, m->lbar_p);
+    put_real(fp, m->S);
+    if (nspecies > TS_MAX_SPECIES) nspecies = TS_MAX_SPECIES;
+    for (int a = 1; a < nspecies; a++)
+        for (int b = a + 1; b < nspecies; b++) put_real(fp, m->S_pair[a][b]);
+    put_real(fp, m->adhered_fraction);
+    put_real(fp, m->ebend_bare);
+    put_real(fp, m->ebend_cmc);
+}
+
 static uint64_t diff(uint64_t now, uint64_t start)
 {
     return now >= start ? now - start : 0;
@@ -194,15 +233,20 @@ int ts_stats_row(ts_stats *s, const ts_vesicle *v, long outer_iteration, long ep
     }
     double lambda[3];
     if (ts_gyration_eigen(v, lambda) != 0) lambda[0] = lambda[1] = lambda[2] = NAN;
-    /* CMC clusters (the paper's mean cluster size <N>); the workspace lives for this row only */
-    ts_cluster_stats cs = {0};
-    int32_t *ws = malloc(sizeof(int32_t) * (size_t)ts_clusters_workspace_len(v->m.nv));
-    if (!ws) {
-        msg(err, s->path, "out of memory", 0);
-        return 1;
+    /* the paper's measures, CMC clusters among them; the workspace is kept for the next rows */
+    const size_t need = ts_measures_workspace_size(v->m.nv);
+    if (need > s->ws_size) {
+        free(s->ws);
+        s->ws_size = 0;
+        if (!(s->ws = malloc(need))) {
+            msg(err, s->path, "out of memory", 0);
+            return 1;
+        }
+        s->ws_size = need;
     }
-    ts_clusters(&v->m, v->species, ws, &cs);
-    free(ws);
+    ts_measures ms;
+    ts_measures_compute(v, s->ws, &ms, NULL, 0);
+    const ts_cluster_stats cs = ms.cl;
     ts_energy e;
     ts_energy_sum(v, &e);
 
@@ -227,6 +271,7 @@ int ts_stats_row(ts_stats *s, const ts_vesicle *v, long outer_iteration, long ep
     for (int c = 0; c < TS_REJ_COUNT; c++) fprintf(fp, ",%" PRIu64, vr[c]);
     fprintf(fp, ",%" PRIu64, fa);
     for (int c = 0; c < TS_REJ_COUNT; c++) fprintf(fp, ",%" PRIu64, fr[c]);
+    ts_stats_measures_put(fp, s->nspecies, &ms);
     fprintf(fp, ",%.6f\n", isfinite(x->wall_seconds) ? x->wall_seconds : 0.0);
     if (fflush(fp) != 0 || ferror(fp)) {
         msg(err, s->path, "cannot write a row", errno);
@@ -243,7 +288,10 @@ int ts_stats_close(ts_stats *s, FILE *err)
         rc = 1;
     }
     free(s->path);
+    free(s->ws);
     s->fp = NULL;
     s->path = NULL;
+    s->ws = NULL;
+    s->ws_size = 0;
     return rc;
 }

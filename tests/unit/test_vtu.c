@@ -425,7 +425,7 @@ static void unwritable_path(void)
     const long steps[] = {0};
     CHECK(ts_pvd_write(tmp_path("no-such-dir/out.pvd"), files, steps, 1, err) == 1);
     ts_stats st;
-    CHECK(ts_stats_open(&st, tmp_path("no-such-dir/statistics.csv"), false, err) == 1);
+    CHECK(ts_stats_open(&st, tmp_path("no-such-dir/statistics.csv"), NULL, false, err) == 1);
     rewind(err);
     char msg[2048] = {0};
     size_t got = fread(msg, 1, sizeof msg - 1, err);
@@ -553,7 +553,7 @@ static void statistics_csv(void)
     ts_vesicle v;
     CHECK(make_vesicle(&v) == 0);
     char header[2048];
-    size_t hl = ts_stats_header(header, sizeof header);
+    size_t hl = ts_stats_header(&v.p, header, sizeof header);
     CHECK(hl == strlen(header) && hl < sizeof header);
     static const char lead[] = "Epoch,OuterLoop,VertexMoveSucessRate,BondFlipSuccessRate,Volume,Area,"
                                "lamdba1,lambda2,lambda3,E_total,E_bending,E_binding,E_adhesion,"
@@ -561,12 +561,13 @@ static void statistics_csv(void)
                                "cmc_largest_cluster,vertex_attempts,";
     CHECK(strncmp(header, lead, sizeof lead - 1) == 0);
     CHECK(strstr(header, ",vertex_attempts,vertex_accepted,vertex_rej_bond_length,") != NULL);
-    CHECK(strstr(header, ",flip_rej_metropolis,flip_rej_obtuse,wall_seconds") != NULL);
+    CHECK(strstr(header, ",flip_rej_metropolis,flip_rej_obtuse,") != NULL);
+    CHECK(hl > 13 && strcmp(header + hl - 13, ",wall_seconds") == 0); /* measures between (test_measures.c) */
     CHECK(header[hl - 1] != ',');
 
     const char *path = tmp_path("statistics.csv");
     ts_stats st;
-    CHECK(ts_stats_open(&st, path, false, stderr) == 0);
+    CHECK(ts_stats_open(&st, path, &v.p, false, stderr) == 0);
     ts_stats_extra x = {.start = v.count, .wall_seconds = 0.25};
     x.start.vertex_attempts -= 10;
     x.start.vertex_result[TS_MOVE_ACCEPTED] -= 4;
@@ -612,7 +613,7 @@ static void statistics_csv(void)
     FILE *fp = fopen(path, "a");
     fputs("1700000001,6,0.5", fp);
     fclose(fp);
-    CHECK(ts_stats_open(&st, path, true, stderr) == 0);
+    CHECK(ts_stats_open(&st, path, &v.p, true, stderr) == 0);
     CHECK(ts_stats_row(&st, &v, 6, 1700000002, NULL, stderr) == 0);
     CHECK(ts_stats_close(&st, stderr) == 0);
     file = slurp(path, NULL);
@@ -622,7 +623,7 @@ static void statistics_csv(void)
 
     /* append to a missing file writes the header */
     const char *p2 = tmp_path("statistics2.csv");
-    CHECK(ts_stats_open(&st, p2, true, stderr) == 0);
+    CHECK(ts_stats_open(&st, p2, &v.p, true, stderr) == 0);
     CHECK(ts_stats_close(&st, stderr) == 0);
     file = slurp(p2, NULL);
     CHECK(file && strlen(file) == hl + 1);
@@ -636,7 +637,7 @@ static void statistics_csv(void)
           fp);
     fclose(fp);
     FILE *err = tmpfile();
-    CHECK(ts_stats_open(&st, p3, true, err) == 2);
+    CHECK(ts_stats_open(&st, p3, &v.p, true, err) == 2);
     CHECK(st.fp == NULL);
     if (err) fclose(err);
     ts_vesicle_free(&v);
