@@ -419,6 +419,32 @@ static void cluster_records(void)
     ts_vesicle_free(&v);
 }
 
+/* Inhibited force (model 2, paper Eq. 4: g = fraction of non-inhibiting neighbours): an active cap of
+ * rings 0..k ringed by inhibiting, passive CMC in ring k + 1. On the unprojected bipyramid every vertex
+ * of ring k (k < n) has 6 neighbours, and the 5 (2k + 1) bonds to ring k + 1 each take 1/6 from g, so
+ * sum f g = f (size - 5 (2k + 1) / 6). */
+static void inhibited_force(void)
+{
+    const int n = 8, k = 3;
+    ts_vesicle v;
+    if (make(&v, n) != 0) return;
+    v.p.species[1].force_model = TS_FORCE_PROPORTIONAL;
+    v.p.species[2].type = TS_TYPE_CMC & ~TS_TYPE_ACTIVE;
+    v.p.species[2].inhibitor = TS_INHIBITOR_YES;
+    for (int32_t i = 0; i < v.m.nv; i++) {
+        const int L = layer_of(i, n);
+        ts_vesicle_set_species(&v, i, L <= k ? 1 : L == k + 1 ? 2 : 0);
+    }
+    CHECK(ts_vesicle_refresh(&v) == 0);
+    ts_measures ms;
+    ts_cluster_record rec[2];
+    CHECK(measure(&v, &ms, rec, 2) == 1);
+    const int32_t size = 1 + 5 * k * (k + 1) / 2;
+    CHECK(rec[0].size == size + 5 * (k + 1) && rec[0].species_count[1] == size);
+    CHECK_NEAR(rec[0].force_sum, 0.7 * (size - 5.0 * (2 * k + 1) / 6.0), 1e-12, 1e-12);
+    ts_vesicle_free(&v);
+}
+
 /* Adhesion: step and parabolic wells at the bottom apex of height 1.5 layer spacings count the apex and
  * its ring (6 vertices); a vertex without the adhesive bit does not count; off: NaN. */
 static void adhered_fraction(void)
@@ -578,4 +604,4 @@ static void statistics_columns(void)
 }
 
 TEST_MAIN("measures", dual_edge_flat, bipyramid_cap_exact, isolated_cmc, sphere_cap_converges,
-          stripes_segregation, cluster_records, adhered_fraction, bending_split, statistics_columns)
+          stripes_segregation, cluster_records, inhibited_force, adhered_fraction, bending_split, statistics_columns)
