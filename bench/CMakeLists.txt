@@ -3,6 +3,9 @@
 # it building and running; timings are never asserted. See docs/performance.md.
 add_executable(ts_bench ts_bench.c)
 target_link_libraries(ts_bench PRIVATE ts_io ts_core)
+# statistics row against an iteration of sweeps (docs/output.md, statistics.csv, "Cost")
+add_executable(stats_cost stats_cost.c)
+target_link_libraries(stats_cost PRIVATE ts_io ts_core)
 
 # Record how the core was compiled in every CSV row.
 if(CMAKE_BUILD_TYPE)
