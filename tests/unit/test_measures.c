@@ -26,6 +26,7 @@
 #include "measures.h"
 #include "rng.h"
 #include "stats.h"
+#include "sweep.h"
 #include "vesicle.h"
 
 static const double PI = 3.14159265358979323846;
@@ -445,6 +446,74 @@ static void inhibited_force(void)
     ts_vesicle_free(&v);
 }
 
+/* A mesh after Monte Carlo sweeps (flips included, so irregular and with obtuse corners): the signed
+ * dual edges around each vertex rebuild the circumcentric dual area that the curvature scheme caches,
+ * A_i = sum_j |x_i - x_j| l_ij / 4 (a different code path, in fixed point); the boundary, the cluster
+ * sizes and the CMC-CMC bond counts from the neighbour rings (each bond seen from both ends) agree with
+ * the measures, which go over the bond list. */
+static void after_sweeps(void)
+{
+    ts_params p;
+    params4(&p, 8);
+    p.species_count[1] = 40, p.species_count[2] = 30, p.species_count[3] = 20;
+    p.species[1].w = p.species[2].w = p.species[3].w = 2.0;
+    ts_rng *rng = ts_rng_create(11);
+    ts_vesicle v;
+    CHECK(ts_vesicle_create(&v, &p, rng) == 0);
+    for (int s = 0; s < 200; s++) ts_sweep(&v, rng);
+    CHECK(v.count.flip_result[TS_MOVE_ACCEPTED] > 0);
+    const ts_mesh *m = &v.m;
+    int obtuse = 0;
+    double worst = 0;
+    double boundary = 0;
+    int64_t pairs[4][4] = {{0}};
+    for (int32_t i = 0; i < m->nv; i++) {
+        double a = 0;
+        for (int j = 0; j < m->nn[i]; j++) {
+            const int32_t k = m->ring[i][j], c = m->ring[i][(j + 1) % m->nn[i]];
+            const double *xi = m->x[i], *xk = m->x[k], *xc = m->x[c];
+            const double l = ts_measures_dual_edge(m, i, k);
+            CHECK_NEAR(l, ts_measures_dual_edge(m, k, i), 1e-13, 1e-12); /* symmetric */
+            a += sqrt((xi[0] - xk[0]) * (xi[0] - xk[0]) + (xi[1] - xk[1]) * (xi[1] - xk[1]) +
+                      (xi[2] - xk[2]) * (xi[2] - xk[2])) * l / 4;
+            obtuse += (xi[0] - xc[0]) * (xk[0] - xc[0]) + (xi[1] - xc[1]) * (xk[1] - xc[1]) +
+                      (xi[2] - xc[2]) * (xk[2] - xc[2]) < 0;
+            if (v.species[i] != 0 && v.species[k] == 0) boundary += l;
+            if (v.species[i] != 0 && v.species[k] != 0) pairs[v.species[i]][v.species[k]]++;
+        }
+        const double rel = fabs(a / v.vr[i].area - 1);
+        if (rel > worst) worst = rel;
+    }
+    CHECK_MSG(worst < 1e-9, "dual areas from the dual edges differ from the cached ones by %.3g", worst);
+    CHECK_MSG(obtuse > 0, "no obtuse corner after the sweeps: the signed case is not exercised");
+    ts_measures ms;
+    ts_cluster_record rec[100];
+    const int32_t nc = measure(&v, &ms, rec, 100);
+    CHECK(nc == ms.cl.nclusters && nc <= 90 && ms.cl.ncmc == 90);
+    CHECK_NEAR(ms.boundary_total, boundary, 1e-9, 1e-12);
+    double rb = 0, lsum = 0;
+    int64_t rs = 0, rbonds = 0;
+    int multi = 0;
+    for (int32_t c = 0; c < nc; c++) {
+        rb += rec[c].boundary, rs += rec[c].size, rbonds += rec[c].cmc_bonds;
+        if (rec[c].size > 1) multi++, lsum += rec[c].boundary / rec[c].size;
+    }
+    CHECK_NEAR(rb, boundary, 1e-9, 1e-12);
+    CHECK(rs == 90 && multi == ms.nclusters_multi);
+    if (multi) CHECK_NEAR(ms.lbar_p, lsum / multi, 1e-12, 1e-12);
+    int64_t same = 0, all = 0;
+    for (int a = 1; a <= 3; a++)
+        for (int b = 1; b <= 3; b++) {
+            CHECK(pairs[a][b] == (a == b ? 2 : 1) * ms.nbond[a][b]); /* a-a bonds seen from both ends */
+            all += pairs[a][b];
+            if (a == b) same += pairs[a][b];
+        }
+    CHECK(all == 2 * ms.cmc_bonds && rbonds == ms.cmc_bonds);
+    if (all) CHECK_NEAR(ms.S, 2.0 * (double)same / (double)all - 1.0, 1e-14, 0);
+    ts_vesicle_free(&v);
+    ts_rng_destroy(rng);
+}
+
 /* Adhesion: step and parabolic wells at the bottom apex of height 1.5 layer spacings count the apex and
  * its ring (6 vertices); a vertex without the adhesive bit does not count; off: NaN. */
 static void adhered_fraction(void)
@@ -604,4 +673,4 @@ static void statistics_columns(void)
 }
 
 TEST_MAIN("measures", dual_edge_flat, bipyramid_cap_exact, isolated_cmc, sphere_cap_converges,
-          stripes_segregation, cluster_records, inhibited_force, adhered_fraction, bending_split, statistics_columns)
+          stripes_segregation, cluster_records, inhibited_force, after_sweeps, adhered_fraction, bending_split, statistics_columns)
