@@ -33,6 +33,11 @@ if(TS_BUILD_TESTS OR BUILD_TESTING)
                                          --warmup 4)
   set_tests_properties(bench.smoke_pair PROPERTIES LABELS "bench"
                        PASS_REGULAR_EXPRESSION "passive,3,4,median,[0-9]+,4(,[0-9.]+)+,[0-9a-f]")
+  # a statistics row against an iteration: one CSV row ending in the ratio
+  add_test(NAME bench.smoke_stats_cost COMMAND stats_cost tapes/default.tape nshell=4 2 2
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(bench.smoke_stats_cost PROPERTIES LABELS "bench" ENVIRONMENT "TMPDIR=${CMAKE_CURRENT_BINARY_DIR}"
+                       PASS_REGULAR_EXPRESSION "tapes/default.tape,nshell=4,82,50,2,2(,[0-9.]+)+")
   # snapshot writes: a row with times, the file's size, its ASCII size and their ratio below 1
   add_test(NAME bench.smoke_vtu COMMAND ts_bench --vtu 2 --scenario vicsek --nshell 4 --warmup 2)
   set_tests_properties(bench.smoke_vtu PROPERTIES LABELS "bench" ENVIRONMENT "TMPDIR=${CMAKE_CURRENT_BINARY_DIR}"
