@@ -5,7 +5,7 @@ add_library(ts_validation STATIC schemes.c vgeom.c spectrum.c vstats.c)
 target_include_directories(ts_validation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ts_validation PUBLIC ts_core GSL::gsl)
 
-add_executable(ts_validate ts_validate.c failmap.c scene.c)
+add_executable(ts_validate ts_validate.c failmap.c scene.c ulm2fit.c)
 target_link_libraries(ts_validate PRIVATE ts_validation ts_io ts_core)
 
 # tests/unit/test_slow_kappa.c (defined by tests/CMakeLists.txt) uses the spectrum estimator.

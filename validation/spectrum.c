@@ -8,86 +8,35 @@
 #include <gsl/gsl_sf_legendre.h>
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "geometry.h"
+#include "shmodes.h"
 #include "sweep.h"
 #include "rng.h"
 #include "valid.h"
 
+/* The estimator itself is the core's (src/core/shmodes.c), which the run loop also uses to write
+ * ulm2.csv: one implementation. These wrappers keep the interface of valid.h. */
 void ts_val_ylm_real(int lmax, double cos_theta, double phi, double *work, double *out)
 {
-    gsl_sf_legendre_array_e(GSL_SF_LEGENDRE_SPHARM, (size_t)lmax, cos_theta, 1.0, work);
-    const double s2 = sqrt(2.0);
-    for (int l = 0; l <= lmax; l++) {
-        out[ts_val_lm(l, 0)] = work[gsl_sf_legendre_array_index((size_t)l, 0)];
-        for (int m = 1; m <= l; m++) {
-            double p = s2 * work[gsl_sf_legendre_array_index((size_t)l, (size_t)m)];
-            out[ts_val_lm(l, m)] = p * cos(m * phi);
-            out[ts_val_lm(l, -m)] = p * sin(m * phi);
-        }
-    }
+    ts_shmodes_ylm_real(lmax, cos_theta, phi, work, out);
 }
 
 double ts_val_shape_coefficients(const ts_vesicle *v, int lmax, double *ulm)
 {
-    const ts_mesh *m = &v->m;
-    const int nlm = ts_val_nlm(lmax);
-    double *w = calloc((size_t)m->nv, sizeof *w);
-    double *work = malloc(sizeof(double) * gsl_sf_legendre_array_n((size_t)lmax));
-    double *y = malloc(sizeof(double) * (size_t)nlm);
-    if (!w || !work || !y) {
-        free(w);
-        free(work);
-        free(y);
-        return -1.0;
-    }
-    double cm[3];
-    ts_center_of_mass(v, cm);
-    /* solid angle of each triangle seen from cm (Van Oosterom and Strackee), a third to each corner */
-    for (int32_t t = 0; t < m->nt; t++) {
-        const int32_t *T = m->tri[t];
-        double a[3], b[3], c[3];
-        ts_geom_sub3(m->x[T[0]], cm, a);
-        ts_geom_sub3(m->x[T[1]], cm, b);
-        ts_geom_sub3(m->x[T[2]], cm, c);
-        double bxc[3] = {b[1] * c[2] - b[2] * c[1], b[2] * c[0] - b[0] * c[2], b[0] * c[1] - b[1] * c[0]};
-        double la = sqrt(ts_geom_dot3(a, a)), lb = sqrt(ts_geom_dot3(b, b)), lc = sqrt(ts_geom_dot3(c, c));
-        double num = -ts_geom_dot3(a, bxc); /* > 0: the triangles are oriented with inward normals */
-        double den = la * lb * lc + ts_geom_dot3(a, b) * lc + ts_geom_dot3(a, c) * lb + ts_geom_dot3(b, c) * la;
-        double omega = 2.0 * atan2(num, den);
-        for (int k = 0; k < 3; k++) w[T[k]] += omega / 3.0;
-    }
-    double sw = 0, swr = 0;
-    for (int32_t i = 0; i < m->nv; i++) {
-        double d[3];
-        ts_geom_sub3(m->x[i], cm, d);
-        sw += w[i];
-        swr += w[i] * sqrt(ts_geom_dot3(d, d));
-    }
-    const double R = swr / sw;
-    for (int k = 0; k < nlm; k++) ulm[k] = 0;
-    for (int32_t i = 0; i < m->nv; i++) {
-        double d[3];
-        ts_geom_sub3(m->x[i], cm, d);
-        double r = sqrt(ts_geom_dot3(d, d));
-        double u = r / R - 1.0;
-        ts_val_ylm_real(lmax, d[2] / r, atan2(d[1], d[0]), work, y);
-        double wu = w[i] * u;
-        for (int k = 0; k < nlm; k++) ulm[k] += wu * y[k];
-    }
-    free(w);
-    free(work);
-    free(y);
-    return R;
+    ts_shmodes s;
+    if (ts_shmodes_init(&s, lmax, v->m.nv) != 0) return -1.0;
+    int rc = ts_shmodes_compute(&s, v);
+    double R = s.R;
+    if (rc == 0) memcpy(ulm, s.ulm, sizeof(double) * (size_t)ts_val_nlm(lmax));
+    ts_shmodes_free(&s);
+    return rc == 0 ? R : -1.0;
 }
 
 void ts_val_power(int lmax, const double *ulm, double *P)
 {
-    for (int l = 0; l <= lmax; l++) {
-        double s = 0;
-        for (int m = -l; m <= l; m++) s += ulm[ts_val_lm(l, m)] * ulm[ts_val_lm(l, m)];
-        P[l] = s / (2 * l + 1);
-    }
+    ts_shmodes_power_l(lmax, ulm, P);
 }
 
 int ts_val_fit_kappa(const double *P, int lmin, int lmax, double *kappa, double *b)

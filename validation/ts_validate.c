@@ -26,6 +26,7 @@ static const double PI = 3.14159265358979323846;
 int ts_val_cmd_failmap(const char *scheme, int nshell, long sweeps, uint64_t seed, FILE *out); /* failmap.c */
 int ts_val_cmd_scene(const char *tape, const char *scheme, const int *nshell, int n_nshell, long sweeps, long every,
                      int blocks, int seed_given, uint64_t seed, int replicas, FILE *out); /* scene.c */
+int ts_val_cmd_ulm2(int argc, char **argv); /* ulm2fit.c */
 
 typedef struct options {
     const char *cmd;
@@ -65,6 +66,7 @@ static void usage(FILE *f)
             "  scene        a tape of examples/ at given nshell(s) and scheme(s) for a fixed short\n"
             "               protocol: gyration eigenvalues / their sum, CMC cluster sizes (second-half\n"
             "               means, block errors), CPU time per sweep (docs/scenes.md)\n"
+            "  ulm2 FILE    kappa from a run's ulm2.csv with block error bars (ts_validate ulm2 --help)\n"
             "options:\n"
             "  --scheme NAME    one scheme (default: every scheme in validation/schemes.c)\n"
             "  --nshell N[,N]   mesh size(s) (sphere default 5,8,10,15,20,30,40,60; kappa 10;\n"
@@ -874,6 +876,7 @@ static int cmd_equilibrium(const options *o, FILE *out)
 
 int main(int argc, char **argv)
 {
+    if (argc > 1 && !strcmp(argv[1], "ulm2")) return ts_val_cmd_ulm2(argc - 1, argv + 1);
     options o;
     if (parse_args(argc, argv, &o) != 0) {
         usage(stderr);

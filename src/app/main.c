@@ -22,6 +22,7 @@
 #include "resume.h"
 #include "rng.h"
 #include "stats.h"
+#include "ulm2.h"
 #include "sweep.h"
 #include "tape.h"
 #include "target.h"
@@ -78,7 +79,7 @@ static int make_dir(const char *path)
 static int is_output_name(const char *name, const ts_cli *c)
 {
     size_t n = strlen(name);
-    if (strcmp(name, c->pvd) == 0 || strcmp(name, "statistics.csv") == 0) return 1;
+    if (strcmp(name, c->pvd) == 0 || strcmp(name, "statistics.csv") == 0 || strcmp(name, "ulm2.csv") == 0) return 1;
     /* dump.bin and dump.bin.prev; not dump.bin.tmp, the partial write of a run killed before its
      * first restart file was complete (the next write replaces it) */
     size_t d = strlen(c->dump);
@@ -286,6 +287,8 @@ static int run(const ts_cli *cli, ts_tape *tape)
     ts_restart_meta meta;
     memset(&meta, 0, sizeof meta);
     ts_stats stats = {0};
+    ts_ulm2 ulm2 = {0};     /* the shape spectrum (spherical_harmonics_coefficients > 0) */
+    ts_shmodes shm = {0};
     bool continuing = false, have_vesicle = false;
     if (!pvd_path || !stats_path || !dump_path || !rng) {
         status = TS_EXIT_INTERNAL;
@@ -304,7 +307,10 @@ static int run(const ts_cli *cli, ts_tape *tape)
         have_vesicle = true;
         /* compare the tape the run was started with (stored in the restart file) with this one */
         ts_tape old_tape;
-        if (ts_tape_load_text("restart file tape", meta.tape_text ? meta.tape_text : "", NULL, &old_tape, stderr) != 0) {
+        /* its notes were printed when the run began: quiet unless it fails */
+        const char *old_text = meta.tape_text ? meta.tape_text : "";
+        if (ts_tape_load_text("restart file tape", old_text, NULL, &old_tape, NULL) != 0 &&
+            ts_tape_load_text("restart file tape", old_text, NULL, &old_tape, stderr) != 0) {
             fprintf(stderr, "trisurf: error: the tape stored in %s cannot be read\n", dump_path);
             status = TS_EXIT_STATE;
             goto out;
@@ -425,6 +431,19 @@ static int run(const ts_cli *cli, ts_tape *tape)
         status = TS_EXIT_IO;
         goto out;
     }
+    /* spherical_harmonics_coefficients = L > 0: ulm2.csv, l = 0..L-1, workspace allocated once here */
+    if (v.p.iterations > 0 && v.p.spherical_harmonics_coefficients > 0) {
+        const int lmax = v.p.spherical_harmonics_coefficients - 1;
+        char *path = join(cli->dir, "ulm2.csv");
+        int rc = !path || ts_shmodes_init(&shm, lmax, v.m.nv) != 0 ? -1 : 0;
+        if (rc == 0 && continuing) rc = ts_resume_trim_statistics(path, meta.next_iteration, stderr);
+        if (rc == 0) rc = ts_ulm2_open(&ulm2, path, lmax, continuing, stderr);
+        free(path);
+        if (rc != 0) {
+            status = rc < 0 ? TS_EXIT_INTERNAL : TS_EXIT_IO;
+            goto out;
+        }
+    }
     install_signals();
 
     const bool progress = !quiet && isatty(STDERR_FILENO);
@@ -512,6 +531,10 @@ static int run(const ts_cli *cli, ts_tape *tape)
                 status = TS_EXIT_IO;
                 break;
             }
+            if (ulm2.fp && ((void)ts_shmodes_compute(&shm, &v), ts_ulm2_row(&ulm2, k, it, &shm, stderr) != 0)) {
+                status = TS_EXIT_IO;
+                break;
+            }
         }
         if ((status = checkpoint_write(dump_path, &v, rng, &meta, it + 1, 0, &v.count)) != 0) break;
         if (!quiet) {
@@ -531,6 +554,8 @@ static int run(const ts_cli *cli, ts_tape *tape)
     }
 out:
     if (ts_stats_close(&stats, stderr) != 0 && status == TS_EXIT_OK) status = TS_EXIT_IO;
+    if (ts_ulm2_close(&ulm2, stderr) != 0 && status == TS_EXIT_OK) status = TS_EXIT_IO;
+    ts_shmodes_free(&shm);
     ts_restart_meta_clear(&meta);
     free(pvd_path);
     free(stats_path);

@@ -43,9 +43,10 @@
 typedef enum { VT_INT, VT_FLOAT, VT_BOOL, VT_STR, VT_LIST /* list of strings */ } value_type;
 typedef enum { ST_NONE, ST_INT, ST_LONG, ST_DOUBLE, ST_BOOL, ST_U64 } store_type;
 typedef enum {
-    KIND_MODEL,       /* stored in ts_params */
-    KIND_LEGACY,      /* multiprocessing & co: accepted, one note, ignored */
-    KIND_OUT_OF_SCOPE /* polymers, filaments, nucleus, plates: switches must be 0, rest ignored */
+    KIND_MODEL,        /* acted on */
+    KIND_LEGACY,       /* multiprocessing & co: accepted, one note, ignored */
+    KIND_OUT_OF_SCOPE, /* the switch or count of a feature not simulated: refused if it switches it on */
+    KIND_IGNORED       /* accepted, never acted on: named in one note per reason (the `text` field) */
 } key_kind;
 typedef enum {
     R_ANY,   /* anything (floats: finite) */
@@ -54,7 +55,8 @@ typedef enum {
     R_GE_LE, /* lo <= v <= hi */
     R_GT_LE, /* lo < v <= hi */
     R_SET,   /* integer v in 0..31 with bit v of set */
-    R_ZERO   /* must be 0: the feature is not simulated */
+    R_ZERO,  /* must be 0: any other value switches on a feature that is not simulated */
+    R_OFF    /* a count or radius: >= 0, and > 0 switches on a feature that is not simulated */
 } range_rule;
 
 struct key_spec {
@@ -66,7 +68,8 @@ struct key_spec {
     range_rule rule;
     double lo, hi;
     uint32_t set;
-    const char *feature; /* R_ZERO: "<what> is/are", completed by "not supported" */
+    const char *text; /* R_ZERO, R_OFF: the feature, "<what> is/are", completed by "not supported";
+                         KIND_IGNORED: why the key is ignored, the parenthesis of its note */
 };
 
 /* The store type is derived from the field's declared type, so a change of params.h either still
@@ -76,15 +79,18 @@ struct key_spec {
              uint64_t: ST_U64),                                                                    \
         offsetof(ts_params, f)
 #define NOFIELD ST_NONE, 0
+/* The reasons of the KIND_IGNORED notes; keys with the same reason share one note. */
+#define WHY_NOT_SIMULATED "polymers, filaments, a nucleus and plane confinement are not simulated"
+#define WHY_NO_BOX "the self-avoidance hash has no box"
 #define BIT(n) (UINT32_C(1) << (n))
 
-/* X(id, name, value type, field, kind, rule, lo, hi, set, feature); order = docs/tape.md. */
+/* X(id, name, value type, field, kind, rule, lo, hi, set, text); order = docs/tape.md. */
 // clang-format off
 #define TAPE_KEYS(X)                                                                               \
     X(K_NSHELL, "nshell", VT_INT, FIELD(nshell), KIND_MODEL, R_GE_LE, 1, 1000, 0, NULL)            \
     X(K_DMAX, "dmax", VT_FLOAT, FIELD(dmax), KIND_MODEL, R_GT_LE, 1, 10, 0, NULL)                  \
-    X(K_DMIN, "dmin_interspecies", VT_FLOAT, FIELD(dmin_interspecies), KIND_MODEL, R_GT, 0, 0, 0,  \
-      NULL)                                                                                        \
+    X(K_DMIN, "dmin_interspecies", VT_FLOAT, FIELD(dmin_interspecies), KIND_IGNORED, R_ANY, 0, 0,  \
+      0, WHY_NOT_SIMULATED)                                                                        \
     X(K_XK0, "xk0", VT_FLOAT, FIELD(kappa), KIND_MODEL, R_GE, 0, 0, 0, NULL)                       \
     X(K_XK2, "xk2", VT_FLOAT, FIELD(kappa2), KIND_MODEL, R_ANY, 0, 0, 0, NULL)                     \
     X(K_STEPSIZE, "stepsize", VT_FLOAT, FIELD(stepsize), KIND_MODEL, R_GT_LE, 0, 1, 0, NULL)       \
@@ -93,8 +99,8 @@ struct key_spec {
     X(K_PRESSURE, "pressure", VT_FLOAT, FIELD(pressure), KIND_MODEL, R_ANY, 0, 0, 0, NULL)         \
     X(K_CONSTVOL, "constvolswitch", VT_INT, FIELD(constvol), KIND_MODEL, R_SET, 0, 0,              \
       BIT(0) | BIT(2), NULL)                                                                       \
-    X(K_CONSTVOLPREC, "constvolprecision", VT_FLOAT, FIELD(constvolprecision), KIND_MODEL, R_ANY, \
-      0, 0, 0, NULL)                                                                               \
+    X(K_CONSTVOLPREC, "constvolprecision", VT_FLOAT, FIELD(constvolprecision), KIND_IGNORED,      \
+      R_ANY, 0, 0, 0, "it is the tolerance of constvolswitch = 1, which is not supported")         \
     X(K_CONSTAREA, "constareaswitch", VT_INT, FIELD(constarea), KIND_MODEL, R_SET, 0, 0,           \
       BIT(0) | BIT(2), NULL)                                                                       \
     X(K_STRETCH, "stretchswitch", VT_INT, FIELD(stretch_on), KIND_MODEL, R_SET, 0, 0,              \
@@ -141,42 +147,40 @@ struct key_spec {
     X(K_QUIET, "quiet", VT_BOOL, FIELD(quiet), KIND_MODEL, R_ANY, 0, 0, 0, NULL)                   \
     X(K_SEED, "random_seed", VT_INT, FIELD(seed), KIND_MODEL, R_GE, 0, 0, 0, NULL)                 \
     X(K_SH, "spherical_harmonics_coefficients", VT_INT, FIELD(spherical_harmonics_coefficients),   \
-      KIND_MODEL, R_GE, 0, 0, 0, NULL)                                                             \
-    X(K_NXMAX, "nxmax", VT_INT, FIELD(nxmax), KIND_MODEL, R_GE, 1, 0, 0, NULL)                     \
-    X(K_NYMAX, "nymax", VT_INT, FIELD(nymax), KIND_MODEL, R_GE, 1, 0, 0, NULL)                     \
-    X(K_NZMAX, "nzmax", VT_INT, FIELD(nzmax), KIND_MODEL, R_GE, 1, 0, 0, NULL)                     \
+      KIND_MODEL, R_GE_LE, 0, 200, 0, NULL)                                                        \
+    X(K_NXMAX, "nxmax", VT_INT, FIELD(nxmax), KIND_IGNORED, R_ANY, 0, 0, 0, WHY_NO_BOX)            \
+    X(K_NYMAX, "nymax", VT_INT, FIELD(nymax), KIND_IGNORED, R_ANY, 0, 0, 0, WHY_NO_BOX)            \
+    X(K_NZMAX, "nzmax", VT_INT, FIELD(nzmax), KIND_IGNORED, R_ANY, 0, 0, 0, WHY_NO_BOX)            \
     X(K_MULTIPROC, "multiprocessing", VT_STR, NOFIELD, KIND_LEGACY, R_ANY, 0, 0, 0, NULL)          \
     X(K_SMP, "smp_cores", VT_INT, NOFIELD, KIND_LEGACY, R_ANY, 0, 0, 0, NULL)                      \
     X(K_CLUSTER, "cluster_nodes", VT_INT, NOFIELD, KIND_LEGACY, R_ANY, 0, 0, 0, NULL)              \
     X(K_DISTRIB, "distributed_processes", VT_INT, NOFIELD, KIND_LEGACY, R_ANY, 0, 0, 0, NULL)      \
-    X(K_NPOLY, "npoly", VT_INT, NOFIELD, KIND_OUT_OF_SCOPE, R_ZERO, 0, 0, 0,                     \
+    X(K_NPOLY, "npoly", VT_INT, NOFIELD, KIND_OUT_OF_SCOPE, R_OFF, 0, 0, 0,                      \
       "grafted polymers are")                                                                      \
-    X(K_NMONO, "nmono", VT_INT, NOFIELD, KIND_OUT_OF_SCOPE, R_ANY, 0, 0, 0, NULL)                  \
-    X(K_KSPRING, "k_spring", VT_FLOAT, NOFIELD, KIND_OUT_OF_SCOPE, R_ANY, 0, 0, 0, NULL)           \
-    X(K_INTPOLY, "internal_poly", VT_INT, NOFIELD, KIND_OUT_OF_SCOPE, R_ZERO, 0, 0, 0,             \
-      "grafted polymers are")                                                                      \
-    X(K_NFIL, "nfil", VT_INT, NOFIELD, KIND_OUT_OF_SCOPE, R_ZERO, 0, 0, 0, "filaments are")        \
-    X(K_NFONO, "nfono", VT_INT, NOFIELD, KIND_OUT_OF_SCOPE, R_ANY, 0, 0, 0, NULL)                  \
-    X(K_XI, "xi", VT_FLOAT, NOFIELD, KIND_OUT_OF_SCOPE, R_ANY, 0, 0, 0, NULL)                      \
-    X(K_RNUC, "R_nucleus", VT_FLOAT, NOFIELD, KIND_OUT_OF_SCOPE, R_ZERO, 0, 0, 0, "a nucleus is") \
-    X(K_RNUCX, "R_nucleusX", VT_FLOAT, NOFIELD, KIND_OUT_OF_SCOPE, R_ZERO, 0, 0, 0,               \
+    X(K_NMONO, "nmono", VT_INT, NOFIELD, KIND_IGNORED, R_ANY, 0, 0, 0, WHY_NOT_SIMULATED)          \
+    X(K_KSPRING, "k_spring", VT_FLOAT, NOFIELD, KIND_IGNORED, R_ANY, 0, 0, 0, WHY_NOT_SIMULATED)   \
+    X(K_INTPOLY, "internal_poly", VT_INT, NOFIELD, KIND_IGNORED, R_ANY, 0, 0, 0,                   \
+      WHY_NOT_SIMULATED)                                                                           \
+    X(K_NFIL, "nfil", VT_INT, NOFIELD, KIND_OUT_OF_SCOPE, R_OFF, 0, 0, 0, "filaments are")         \
+    X(K_NFONO, "nfono", VT_INT, NOFIELD, KIND_IGNORED, R_ANY, 0, 0, 0, WHY_NOT_SIMULATED)          \
+    X(K_XI, "xi", VT_FLOAT, NOFIELD, KIND_IGNORED, R_ANY, 0, 0, 0, WHY_NOT_SIMULATED)              \
+    X(K_RNUC, "R_nucleus", VT_FLOAT, NOFIELD, KIND_OUT_OF_SCOPE, R_OFF, 0, 0, 0, "a nucleus is")   \
+    X(K_RNUCX, "R_nucleusX", VT_FLOAT, NOFIELD, KIND_OUT_OF_SCOPE, R_OFF, 0, 0, 0,                \
       "a nucleus is")                                                                              \
-    X(K_RNUCY, "R_nucleusY", VT_FLOAT, NOFIELD, KIND_OUT_OF_SCOPE, R_ZERO, 0, 0, 0,               \
-      "a nucleus is")                                                                              \
-    X(K_RNUCZ, "R_nucleusZ", VT_FLOAT, NOFIELD, KIND_OUT_OF_SCOPE, R_ZERO, 0, 0, 0,               \
-      "a nucleus is")                                                                              \
+    X(K_RNUCY, "R_nucleusY", VT_FLOAT, NOFIELD, KIND_IGNORED, R_ANY, 0, 0, 0, WHY_NOT_SIMULATED)   \
+    X(K_RNUCZ, "R_nucleusZ", VT_FLOAT, NOFIELD, KIND_IGNORED, R_ANY, 0, 0, 0, WHY_NOT_SIMULATED)   \
     X(K_PLANE, "plane_confinement_switch", VT_INT, NOFIELD, KIND_OUT_OF_SCOPE, R_ZERO, 0, 0, 0,    \
       "plane confinement is")                                                                      \
-    X(K_PLANED, "plane_d", VT_FLOAT, NOFIELD, KIND_OUT_OF_SCOPE, R_ANY, 0, 0, 0, NULL)             \
-    X(K_PLANEF, "plane_F", VT_FLOAT, NOFIELD, KIND_OUT_OF_SCOPE, R_ANY, 0, 0, 0, NULL)
+    X(K_PLANED, "plane_d", VT_FLOAT, NOFIELD, KIND_IGNORED, R_ANY, 0, 0, 0, WHY_NOT_SIMULATED)     \
+    X(K_PLANEF, "plane_F", VT_FLOAT, NOFIELD, KIND_IGNORED, R_ANY, 0, 0, 0, WHY_NOT_SIMULATED)
 
 // clang-format on
 
 #define KEY_ID(id, ...) id,
 enum key_id { TAPE_KEYS(KEY_ID) NKEYS };
 
-#define KEY_SPEC(id, name, type, field, kind, rule, lo, hi, set, feature)                          \
-    {name, type, field, kind, rule, lo, hi, set, feature},
+#define KEY_SPEC(id, name, type, field, kind, rule, lo, hi, set, text)                             \
+    {name, type, field, kind, rule, lo, hi, set, text},
 static const struct key_spec KEYS[NKEYS] = {TAPE_KEYS(KEY_SPEC)};
 
 #define KEY_NAME(id, name, ...) name,
@@ -1712,6 +1716,7 @@ static void describe_rule(const struct key_spec *ks, char *buf, size_t n)
     case R_GE_LE: snprintf(buf, n, "%s <= %s <= %s", lo, ks->name, hi); break;
     case R_GT_LE: snprintf(buf, n, "%s < %s <= %s", lo, ks->name, hi); break;
     case R_ZERO: snprintf(buf, n, "%s = 0", ks->name); break;
+    case R_OFF: snprintf(buf, n, "%s >= 0", ks->name); break;
     case R_SET: {
         size_t used = 0;
         buf[0] = '\0';
@@ -1742,6 +1747,7 @@ static bool rule_ok(const struct key_spec *ks, double x)
     case R_GE_LE: return x >= ks->lo && x <= ks->hi;
     case R_GT_LE: return x > ks->lo && x <= ks->hi;
     case R_ZERO: return x == 0;
+    case R_OFF: return x == 0;
     case R_SET: return x >= 0 && x < 32 && x == floor(x) && (ks->set & BIT((int)x));
     }
     return false;
@@ -1782,9 +1788,9 @@ static void check_spec(struct load *ld, const struct key_spec *ks, int key,
     }
     char allowed[160];
     describe_rule(ks, allowed, sizeof allowed);
-    if (ks->rule == R_ZERO)
+    if (ks->rule == R_ZERO || (ks->rule == R_OFF && x > 0))
         error_at(ld, at, "%s = %s: %s not supported by this simulator (%s must be 0)", ks->name,
-                 kv->raw, ks->feature, ks->name);
+                 kv->raw, ks->text, ks->name);
     else if (ks->rule == R_SET)
         error_at(ld, at, "%s = %s is not allowed (allowed values: %s)", ks->name, kv->raw, allowed);
     else
@@ -1822,6 +1828,9 @@ static void check_cross(struct load *ld, const struct keyval *vals, const bool *
                  p->adhesion_radius, p->adhesion_model,
                  p->adhesion_model == TS_ADH_SPHERE ? "spherical" : "cylindrical");
     }
+    if (vals[K_PRESSURE].set && ok[K_PRESSURE] && ok[K_PSWITCH] && p->pressure != 0 && !p->pressure_on)
+        note_at(ld, origin_of_key(ld, &vals[K_PRESSURE]),
+                "pressure = %s is set but pswitch = 0: the pressure term is off", vals[K_PRESSURE].raw);
     if (ok[K_ADHMODEL] && ok[K_ADHSWITCH] && p->adhesion_model != TS_ADH_NONE && !p->adhesion_on)
         note_at(ld, origin_of_key(ld, &vals[K_ADHMODEL]),
                 "adhesion model %d is set but adhesion_switch = 0: adhesion is off",
@@ -2491,6 +2500,31 @@ void ts_tape_clear(ts_tape *t)
     memset(t, 0, sizeof *t);
 }
 
+/* One note per reason naming the KIND_IGNORED keys the tape sets (in the order of the key table),
+ * at the line of the first of them; each key is named once. */
+static void note_ignored(struct load *ld, const struct scan_result *sr)
+{
+    bool done[NKEYS] = {false};
+    for (int k = 0; k < NKEYS; k++) {
+        if (done[k] || KEYS[k].kind != KIND_IGNORED || !sr->vals[k].set)
+            continue;
+        char list[256] = "";
+        int n = 0, line = sr->vals[k].line;
+        for (int j = k; j < NKEYS; j++) {
+            const struct keyval *kv = &sr->vals[j];
+            if (KEYS[j].kind != KIND_IGNORED || !kv->set || strcmp(KEYS[j].text, KEYS[k].text) != 0)
+                continue;
+            done[j] = true;
+            strcat(list, n++ ? ", " : "");
+            strcat(list, KEYS[j].name);
+            if (kv->line < line)
+                line = kv->line;
+        }
+        note_at(ld, origin_of_line(ld, line), "%s %s %s accepted and ignored (%s)",
+                n > 1 ? "keys" : "key", list, n > 1 ? "are" : "is", KEYS[k].text);
+    }
+}
+
 /* path: the file to hand to cfg_parse when the effective text is the file's text, else NULL. */
 static int load(const char *name, const char *text, const char *path, const char *overrides,
                 ts_tape *t, FILE *err)
@@ -2553,6 +2587,7 @@ static int load(const char *name, const char *text, const char *path, const char
                 "%s %s %s accepted and ignored (single-core program)",
                 sr->nlegacy > 1 ? "keys" : "key", list, sr->nlegacy > 1 ? "are" : "is");
     }
+    note_ignored(&ld, sr);
     for (int k = 0; k < NKEYS; k++) {
         const struct keyval *kv = &sr->vals[k];
         ok[k] = !kv->set || kv->valid;

@@ -162,12 +162,29 @@ static void test_reference_tape(void)
     CHECK(file && r.t.text && strcmp(file, r.t.text) == 0);
     CHECK(r.t.path && strcmp(r.t.path, path) == 0);
     free(file);
-    /* exactly one note, for the four legacy keys, at the first of them */
-    CHECK_MSG(count(r.err, "\n") == 1, "%s", r.err);
-    CHECK_MSG(strstr(r.err, "reference-fb86a41.tape:84: note: keys multiprocessing, smp_cores, "
-                            "cluster_nodes, distributed_processes are accepted and ignored "
-                            "(single-core program)") != NULL,
-              "%s", r.err);
+    /* notes only, no error: each key the program accepts but does not act on is named in exactly
+     * one of them (issue 22), one note per reason at the first of its keys; and the pressure that
+     * pswitch = 0 switches off */
+    CHECK_MSG(count(r.err, "\n") == 5 && count(r.err, ": note: ") == 5, "%s", r.err);
+    static const char *const notes[] = {
+        "reference-fb86a41.tape:7: note: keys dmin_interspecies, nmono, k_spring, internal_poly, "
+        "nfono, xi, R_nucleusY, R_nucleusZ, plane_d, plane_F are accepted and ignored (polymers, "
+        "filaments, a nucleus and plane confinement are not simulated)\n",
+        "reference-fb86a41.tape:17: note: pressure = 0.1 is set but pswitch = 0: the pressure "
+        "term is off\n",
+        "reference-fb86a41.tape:21: note: key constvolprecision is accepted and ignored (it is the "
+        "tolerance of constvolswitch = 1, which is not supported)\n",
+        "reference-fb86a41.tape:56: note: keys nxmax, nymax, nzmax are accepted and ignored (the "
+        "self-avoidance hash has no box)\n",
+        "reference-fb86a41.tape:84: note: keys multiprocessing, smp_cores, cluster_nodes, "
+        "distributed_processes are accepted and ignored (single-core program)\n"};
+    for (size_t k = 0; k < sizeof notes / sizeof *notes; k++)
+        CHECK_MSG(strstr(r.err, notes[k]) != NULL, "missing %s in:\n%s", notes[k], r.err);
+    /* the switches of the features that are not simulated are 0 there: acted on, not named */
+    static const char *const switches[] = {"npoly", "nfil", "R_nucleus,", "R_nucleusX",
+                                           "plane_confinement_switch"};
+    for (size_t k = 0; k < sizeof switches / sizeof *switches; k++)
+        CHECK_MSG(strstr(r.err, switches[k]) == NULL, "%s named in:\n%s", switches[k], r.err);
     run_free(&r);
 }
 

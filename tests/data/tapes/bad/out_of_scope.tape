@@ -9,3 +9,5 @@ R_nucleusZ=0
 plane_confinement_switch=1
 plane_d=10
 plane_F=1.0
+npoly=-1
+R_nucleus=-2
