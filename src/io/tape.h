@@ -1,7 +1,9 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later
  * tape: reads a tape (libconfuse syntax) and the -c "k=v,k=v" overrides into ts_params, with
  * GCC-style diagnostics ("path:line: error: ..."). Every key is type- and range-checked; all errors
- * of a tape are reported, not just the first. libconfuse stays inside tape.c. Keys: docs/tape.md. */
+ * of a tape are reported, not just the first. libconfuse stays inside tape_confuse.c; the other
+ * tape_*.h headers are internal to the reader (docs/architecture.md, "The tape reader"). Keys:
+ * docs/tape.md. */
 #ifndef TS_IO_TAPE_H
 #define TS_IO_TAPE_H
 
