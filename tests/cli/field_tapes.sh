@@ -56,6 +56,12 @@ grep -q 'restart file tape' "$tmp/cont.err" && fail "continue: notes of the stor
     > /dev/null 2> "$tmp/cont.err" && fail "another L accepted on continuation"
 grep -q 'ulm2.csv: error: cannot append' "$tmp/cont.err" || fail "another L: $(cat "$tmp/cont.err")"
 
+# --force-from-tape moves it aside with the other outputs and starts a new one
+"$exe" --tape "$sample" -d "$tmp/field_sample" -c "$short" --force-from-tape > /dev/null 2> "$tmp/force.err" ||
+    fail "force-from-tape: $(cat "$tmp/force.err")"
+[ "$(wc -l < "$tmp/field_sample/previous-1/ulm2.csv")" -eq 6 ] || fail "ulm2.csv not moved to previous-1"
+[ "$(wc -l < "$u")" -eq 4 ] || fail "fresh ulm2.csv: $(wc -l < "$u") lines"
+
 # the validation tool fits it (the numbers of so short a run mean nothing; the plumbing must work)
 if [ -x "$val" ]; then
     "$val" ulm2 "$u" --lmax 4 --blocks 2 > "$tmp/fit" 2> "$tmp/fit.err" || fail "ts_validate ulm2: $(cat "$tmp/fit.err")"
