@@ -82,6 +82,10 @@ target_link_libraries(ts_io PUBLIC ts_core PRIVATE PkgConfig::CONFUSE LibXml2::L
 file(GLOB TS_APP_SOURCES CONFIGURE_DEPENDS src/app/*.c)
 add_executable(trisurf ${TS_APP_SOURCES})
 target_link_libraries(trisurf PRIVATE ts_io ts_core)
+# `trisurf plot` finds scripts/trisurf_plot.py installed or in this source tree (docs/analysis.md).
+target_compile_definitions(trisurf PRIVATE TS_PLOT_SCRIPT_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}/scripts/trisurf_plot.py"
+                           TS_PLOT_SCRIPT_INSTALLED="${CMAKE_INSTALL_PREFIX}/share/trisurf/trisurf_plot.py")
+install(PROGRAMS scripts/trisurf_plot.py DESTINATION share/trisurf)
 
 if(TS_BUILD_TESTS)
   enable_testing()

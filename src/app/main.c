@@ -13,9 +13,11 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "analyze.h"
 #include "cli.h"
 #include "energy.h"
 #include "population.h"
+#include "plot.h"
 #include "pvd.h"
 #include "restart.h"
 #include "restore_vtu.h"
@@ -544,6 +546,8 @@ out:
 int main(int argc, char **argv)
 {
     gsl_set_error_handler_off();
+    if (argc > 1 && strcmp(argv[1], "analyze") == 0) return ts_analyze_main(argc - 1, argv + 1);
+    if (argc > 1 && strcmp(argv[1], "plot") == 0) return ts_plot_main(argc - 1, argv + 1);
     ts_cli cli;
     int rc = ts_cli_parse(argc, argv, &cli, stderr);
     if (rc) return rc;
