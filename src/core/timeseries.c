@@ -189,6 +189,7 @@ int ts_steady_state(const double *x, int64_t n, ts_steady *out)
     out->start = best;
     out->n = nw;
     out->tau = best_tau.tau;
+    out->window = best_tau.window;
     out->g = best_tau.tau > 1.0 ? best_tau.tau : 1.0;
     out->neff = (double)nw / out->g;
     out->mean = mean_of(x + best, nw);
@@ -206,9 +207,20 @@ int ts_steady_state(const double *x, int64_t n, ts_steady *out)
         out->drift_z = 0.0;
     }
 
+    /* the discarded part against the window: a late start counts only if what it discards differs
+     * (an estimate of g from a short window is noisy enough to move the maximum of n_eff late in a
+     * stationary series) */
+    out->discard_z = 0.0;
+    const int64_t nd = best - first;
+    if (nd >= 1) {
+        double md = mean_of(x + first, nd), vd = var_of(x + first, nd, md);
+        double se = sqrt(out->g * vd / (double)nd + out->err * out->err);
+        out->discard_z = se > 0.0 ? (md - out->mean) / se : (md == out->mean ? 0.0 : copysign(INFINITY, md - out->mean));
+    }
+
     if (m < TS_STEADY_MIN_SAMPLES)
         out->verdict = TS_UNSTEADY_SHORT;
-    else if (2 * (best - first) > m)
+    else if (2 * nd > m && fabs(out->discard_z) > TS_STEADY_DRIFT_Z)
         out->verdict = TS_UNSTEADY_LATE;
     else if (out->neff < TS_STEADY_MIN_NEFF)
         out->verdict = TS_UNSTEADY_FEW;

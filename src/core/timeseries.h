@@ -10,10 +10,12 @@
  * - Equilibration detector: the start t0 that maximises the effective samples (n - t0)/g(t0) of the
  *   window [t0, n) (J. D. Chodera, J. Chem. Theory Comput. 12, 1799 (2016)), over up to
  *   TS_STEADY_CANDIDATES evenly spaced t0.
- * - "No steady state yet" (docs/analysis.md): the detected start lies in the last half of the series,
- *   or the window has fewer than TS_STEADY_MIN_NEFF effective samples, or the means of the window's two
- *   halves differ by more than TS_STEADY_DRIFT_Z combined standard errors (each half's standard error
- *   with the whole window's g), or there are fewer than TS_STEADY_MIN_SAMPLES samples.
+ * - "No steady state yet" (docs/analysis.md): fewer than TS_STEADY_MIN_SAMPLES samples; or the detected
+ *   start lies in the last half of the series and the discarded samples' mean differs from the
+ *   window's by more than TS_STEADY_DRIFT_Z combined standard errors (a real transient, not noise in
+ *   g); or the window has fewer than TS_STEADY_MIN_NEFF effective samples; or the means of the
+ *   window's two halves differ by more than TS_STEADY_DRIFT_Z combined standard errors (each half's
+ *   variance with the whole window's g).
  * Written by hand rather than taken from pymbar (python3-pymbar) because the numbers come from the C
  * program; pymbar serves as the oracle idea, not as code. */
 #ifndef TS_CORE_TIMESERIES_H
@@ -42,7 +44,7 @@ int ts_tau_int(const double *x, int64_t n, ts_tau *out);
 enum {
     TS_STEADY = 0,
     TS_UNSTEADY_SHORT = 1,     /* fewer than TS_STEADY_MIN_SAMPLES usable samples */
-    TS_UNSTEADY_LATE = 2,      /* the detected start is in the last half of the series */
+    TS_UNSTEADY_LATE = 2,      /* the detected start is in the last half, after a significant transient */
     TS_UNSTEADY_FEW = 3,       /* fewer than TS_STEADY_MIN_NEFF effective samples in the window */
     TS_UNSTEADY_DRIFT = 4,     /* the two halves of the window differ significantly */
     TS_SERIES_UNDEFINED = 5    /* the last sample is not finite (e.g. l_p without clusters > 1) */
@@ -56,9 +58,12 @@ typedef struct ts_steady {
     double mean;      /* mean over the window */
     double err;       /* its standard error sqrt(var g / n) */
     double tau;       /* integrated autocorrelation time of the window (Sokal) */
+    int64_t window;   /* its Sokal window M */
     double g;         /* statistical inefficiency max(tau, 1) */
     double neff;      /* n / g */
     double drift_z;   /* (mean of second half - mean of first half) / combined standard error */
+    double discard_z; /* (mean of the discarded samples [first, start) - mean) / combined standard error
+                       * (0 when nothing is discarded) */
 } ts_steady;
 
 /* Steady-state analysis of x[0..n) (non-finite samples allowed: only the tail after the last one is

@@ -29,14 +29,14 @@ static void ar1(ts_rng *r, double phi, int64_t n, double *x)
 
 static void test_ar1_tau(void)
 {
-    const int64_t n = 20000;
+    const int64_t n = 20000, nd = 4000;
     const int seeds = 8;
     const double phis[] = {0.0, 0.5, 0.8, 0.9};
     double *x = malloc((size_t)n * sizeof *x);
     for (int k = 0; k < 4; k++) {
         const double phi = phis[k], tau = (1 + phi) / (1 - phi);
         const double sd = 1.0 / sqrt(1.0 - phi * phi);
-        double sum = 0.0, sum_err = 0.0, sigma = 0.0;
+        double sum = 0.0, sum_err = 0.0, sigma = 0.0, sigma_d = 0.0;
         for (int s = 0; s < seeds; s++) {
             ts_rng *r = ts_rng_create(1000 + 17 * (uint64_t)s + 100 * (uint64_t)k);
             ar1(r, phi, n, x);
@@ -49,29 +49,32 @@ static void test_ar1_tau(void)
             /* per seed: within 4 sigma of its own sampling error */
             CHECK_MSG(fabs(t.tau - tau) < 4.0 * tau * sqrt(2.0 * (2.0 * t.window + 1.0) / n),
                       "phi %g seed %d: tau %g, expected %g (window %lld)", phi, s, t.tau, tau, (long long)t.window);
+            /* the detector on the first nd samples: a stationary series is steady, its window is not in
+             * the last half (noise in g(t0) can move the maximum of n_eff later: for phi 0.9, n_w/tau is
+             * ~200 and Sokal's relative error of g is ~0.3), the window mean agrees with the true mean 0,
+             * and the standard error matches the analytic sd sqrt(tau / n_w) */
             ts_steady st;
-            CHECK(ts_steady_state(x, n, &st) == 0);
-            sum_err += st.err;
-            /* the detector on the first 4000 samples too (stationary: steady, little discarded) */
-            ts_steady sh;
-            CHECK(ts_steady_state(x, 4000, &sh) == 0);
-            CHECK_MSG(sh.verdict == TS_STEADY, "phi %g seed %d: first 4000 samples judged '%s' (z %g)", phi, s,
-                      ts_steady_reason(sh.verdict), sh.drift_z);
+            CHECK(ts_steady_state(x, nd, &st) == 0);
             CHECK_MSG(st.verdict == TS_STEADY, "phi %g seed %d: stationary AR(1) judged '%s' (z %g)", phi, s,
                       ts_steady_reason(st.verdict), st.drift_z);
-            /* a stationary series needs no discarding: the window keeps most of it */
-            CHECK_MSG(st.start < n / 10, "phi %g seed %d: start %lld", phi, s, (long long)st.start);
+            CHECK_MSG(st.start <= nd / 2, "phi %g seed %d: start %lld", phi, s, (long long)st.start);
+            CHECK_MSG(fabs(st.mean) < 4.0 * st.err, "phi %g seed %d: mean %g +- %g, expected 0", phi, s, st.mean,
+                      st.err);
+            sum_err += st.err / (sd * sqrt(tau / (double)st.n));
+            sigma_d += sqrt(2.0 * (2.0 * (double)st.window + 1.0) / (double)st.n);
         }
         const double mean_tau = sum / seeds;
         sigma /= seeds;
         /* mean over seeds: within 3 standard errors of the mean (independent seeds) */
         CHECK_MSG(fabs(mean_tau - tau) < 3.0 * sigma / sqrt((double)seeds), "phi %g: mean tau %g, expected %g +- %g",
                   phi, mean_tau, tau, 3.0 * sigma / sqrt((double)seeds));
-        /* standard error of the mean: sqrt(var tau / n), analytic var and tau; its relative error is half
-         * that of tau (and of the variance estimate, much smaller) */
-        const double err_exact = sd * sqrt(tau / (double)n);
-        CHECK_MSG(fabs(sum_err / seeds - err_exact) < 1.5 * err_exact * sigma / tau / sqrt((double)seeds) + 0.01 * err_exact,
-                  "phi %g: mean err %g, expected %g", phi, sum_err / seeds, err_exact);
+        /* standard error of the mean over the detector's window, against sd sqrt(tau / n_w) with the
+         * analytic sd and tau: the ratio's mean over seeds is 1 within 3 of its standard errors (the
+         * relative error of the standard error is half that of tau; that of the variance is smaller) */
+        sigma_d /= seeds;
+        CHECK_MSG(fabs(sum_err / seeds - 1.0) < 3.0 * 0.5 * sigma_d / sqrt((double)seeds) + 0.01,
+                  "phi %g: standard error / exact %g, expected 1 +- %g", phi, sum_err / seeds,
+                  1.5 * sigma_d / sqrt((double)seeds) + 0.01);
     }
     free(x);
 }
