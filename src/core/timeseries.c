@@ -134,7 +134,7 @@ const char *ts_steady_reason(int verdict)
     switch (verdict) {
     case TS_STEADY: return "steady";
     case TS_UNSTEADY_SHORT: return "too few samples";
-    case TS_UNSTEADY_LATE: return "the detected start is in the last half";
+    case TS_UNSTEADY_LATE: return "the detected start is in the last half, after a significant transient";
     case TS_UNSTEADY_FEW: return "too few effective samples in the steady window";
     case TS_UNSTEADY_DRIFT: return "the two halves of the steady window differ";
     case TS_SERIES_UNDEFINED: return "undefined in the last snapshot";
