@@ -46,11 +46,24 @@ static bool is_dir(const char *path)
     return stat(path, &st) == 0 && S_ISDIR(st.st_mode);
 }
 
+/* mkdir -p */
 static int make_dir(const char *path)
 {
     if (is_dir(path)) return 0;
-    if (mkdir(path, 0755) != 0 && errno != EEXIST) return -1;
-    return is_dir(path) ? 0 : -1;
+    char *p = strdup(path);
+    if (!p) return -1;
+    for (char *s = p + 1; *s; s++) {
+        if (*s != '/') continue;
+        *s = 0;
+        if (mkdir(p, 0755) != 0 && errno != EEXIST) {
+            free(p);
+            return -1;
+        }
+        *s = '/';
+    }
+    int rc = mkdir(p, 0755) != 0 && errno != EEXIST ? -1 : 0;
+    free(p);
+    return rc == 0 && is_dir(path) ? 0 : -1;
 }
 
 /* timestep_K.vtu: K, or -1 for another name */

@@ -537,7 +537,8 @@ int ts_analysis_finish(ts_analysis *a, FILE *out, FILE *err)
             put_json_num(j, def ? s->g : NAN, false);
             fputs(", \"neff\": ", j);
             put_json_num(j, def ? s->neff : NAN, false);
-            fprintf(j, ", \"start\": %lld, \"steady\": %s, \"reason\": ", def ? a->sweeps[s->start] : -1,
+            fprintf(j, ", \"start\": %lld, \"start_snapshot\": %lld, \"steady\": %s, \"reason\": ",
+                    def ? a->sweeps[s->start] : -1, def ? (long long)s->start : -1LL,
                     s->verdict == TS_STEADY ? "true" : "false");
             put_json_string(j, ts_steady_reason(s->verdict));
             fputs("}", j);
