@@ -22,7 +22,7 @@ enum {
 typedef struct ts_analysis ts_analysis;
 
 /* Start an analysis writing into outdir (which must exist). The temporary files outdir/analysis.csv.tmp
- * and outdir/clusters.csv.tmp are created. Messages name the file on err. */
+ * and outdir/clusters.csv.tmp are created with the first snapshot (its species name the columns). */
 int ts_analysis_begin(ts_analysis **a, const char *outdir, FILE *err);
 
 /* Add the snapshot at path (in time order). Its rows are written to the temporary files. */

@@ -68,6 +68,17 @@ while [ $r -le 12 ]; do
     r=$((r + 1))
 done
 
+# two CMC species (a mid-run conversion of half the 'normal' CMC into 'aligned' at iteration 2): the
+# per-pair segregation column, per-species counts that add up to each cluster's size, 12 of each after
+"$exe" --tape "$tests/data/runs/convert.tape" -d "$tmp/two" -c "mcsweeps=20,quiet=true" >/dev/null 2>&1 || fail "two-species run"
+"$exe" analyze "$tmp/two" >/dev/null 2>"$tmp/err" || fail "analyze two species: $(cat "$tmp/err")"
+head -1 "$tmp/two/analysis.csv" | tr , '\n' | grep -qx S_normal_aligned || fail "no S_normal_aligned column"
+head -1 "$tmp/two/clusters.csv" | grep -q ',size,n_normal,n_aligned,' || fail "clusters.csv species columns"
+awk -F, 'NR > 1 && $5 != $6 + $7 { bad = 1 } END { exit bad }' "$tmp/two/clusters.csv" || fail "species counts do not add up to size"
+last=$(col "$tmp/two/analysis.csv" snapshot 5)
+[ "$(awk -F, -v s="$last" '$1 == s { a += $6; b += $7 } END { print a + 0, b + 0 }' "$tmp/two/clusters.csv")" = "12 12" ] \
+    || fail "after the conversion: not 12 CMC of each species in clusters.csv"
+
 # a list of files, -o elsewhere: the same rows
 "$exe" analyze -o "$tmp/list" "$tmp/run"/timestep_000000.vtu "$tmp/run"/timestep_000001.vtu >/dev/null 2>&1 \
     || fail "analyze a list of files"
