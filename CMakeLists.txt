@@ -1,6 +1,15 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 cmake_minimum_required(VERSION 3.21)
-project(trisurf VERSION 0.1.0 LANGUAGES C)
+# The version and the ABI generation are defined once, in the public header.
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/include/trisurf/trisurf.h TS_HEADER_VERSION
+     REGEX "^#define TRISURF_(VERSION_MAJOR|VERSION_MINOR|VERSION_PATCH|ABI_VERSION) +[0-9]+$")
+foreach(line ${TS_HEADER_VERSION})
+  string(REGEX REPLACE "^#define TRISURF_([A-Z_]+) +([0-9]+)$" "\\1;\\2" kv "${line}")
+  list(GET kv 0 k)
+  list(GET kv 1 val)
+  set(TRISURF_${k} ${val})
+endforeach()
+project(trisurf VERSION ${TRISURF_VERSION_MAJOR}.${TRISURF_VERSION_MINOR}.${TRISURF_VERSION_PATCH} LANGUAGES C)
 
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)
@@ -13,6 +22,7 @@ option(TS_WERROR "Treat compiler warnings as errors" OFF)
 option(TS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(TS_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
 option(TS_BUILD_BENCHMARKS "Build the benchmark program bench/ts_bench" OFF)
+option(TS_BUILD_LIBRARY "Build libtrisurf (shared and static, position-independent) and its install rules" ON)
 option(TS_MULTIVERSION "Compile the move kernels for AVX-512 and AVX2 too, chosen at load time (same results)" ON)
 
 set(TS_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes -Wmissing-prototypes)
@@ -47,12 +57,15 @@ find_package(ZLIB REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CONFUSE REQUIRED IMPORTED_TARGET libconfuse)
 find_library(MATH_LIBRARY m)
+find_package(Threads REQUIRED)
 
 # Version header from git describe, written at configure time and refreshed at every build
 # (cmake/version.cmake), so that outputs never carry an older revision than the code that wrote them.
 find_package(Git QUIET)
 set(TS_VERSION_ARGS -DSRC=${CMAKE_CURRENT_SOURCE_DIR} -DDST=${CMAKE_CURRENT_BINARY_DIR}/generated/ts_version.h
-    -DPROJECT_VERSION=${PROJECT_VERSION} -DGIT_EXECUTABLE=${GIT_EXECUTABLE})
+    -DPROJECT_VERSION=${PROJECT_VERSION} -DPROJECT_VERSION_MAJOR=${PROJECT_VERSION_MAJOR}
+    -DPROJECT_VERSION_MINOR=${PROJECT_VERSION_MINOR} -DPROJECT_VERSION_PATCH=${PROJECT_VERSION_PATCH}
+    -DGIT_EXECUTABLE=${GIT_EXECUTABLE})
 execute_process(COMMAND ${CMAKE_COMMAND} ${TS_VERSION_ARGS} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/version.cmake)
 add_custom_target(ts_version COMMAND ${CMAKE_COMMAND} ${TS_VERSION_ARGS} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/version.cmake
                   BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/generated/ts_version.h VERBATIM)
@@ -78,14 +91,30 @@ add_library(ts_io STATIC ${TS_IO_SOURCES})
 target_include_directories(ts_io PUBLIC src/io)
 target_link_libraries(ts_io PUBLIC ts_core PRIVATE PkgConfig::CONFUSE LibXml2::LibXml2 ZLIB::ZLIB)
 
-# app: command line, run loop, exit codes.
+# api: the public C API (include/trisurf/), over io and core. Its include path adds include/ to the
+# layers below; nothing below sees include/ or src/api.
+file(GLOB TS_API_SOURCES CONFIGURE_DEPENDS src/api/*.c)
+add_library(ts_api STATIC ${TS_API_SOURCES})
+target_include_directories(ts_api PUBLIC include PRIVATE src/api)
+target_link_libraries(ts_api PUBLIC ts_io ts_core Threads::Threads)
+
+# app: command line, run loop, exit codes. The program links the static layers as compiled above
+# (no -fPIC, default visibility): libtrisurf's position-independent copies are for other programs.
 file(GLOB TS_APP_SOURCES CONFIGURE_DEPENDS src/app/*.c)
 add_executable(trisurf ${TS_APP_SOURCES})
-target_link_libraries(trisurf PRIVATE ts_io ts_core)
+target_link_libraries(trisurf PRIVATE ts_api ts_io ts_core)
+
+if(TS_BUILD_LIBRARY)
+  include(cmake/library.cmake)
+endif()
 
 if(TS_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  add_subdirectory(tests/api)
+  if(TS_BUILD_LIBRARY)
+    add_subdirectory(tests/install)
+  endif()
 endif()
 if(TS_BUILD_BENCHMARKS)
   add_subdirectory(bench)

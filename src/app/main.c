@@ -13,6 +13,8 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <trisurf/trisurf.h>
+
 #include "cli.h"
 #include "energy.h"
 #include "population.h"
@@ -552,7 +554,7 @@ int main(int argc, char **argv)
         return TS_EXIT_OK;
     }
     if (cli.version) {
-        printf("trisurf %s (%s)\nmove kernels: %s\n", TS_VERSION, TS_GIT_REVISION, ts_target_kernels());
+        printf("trisurf %s\nmove kernels: %s\n", ts_version_string(), ts_target_kernels());
         return TS_EXIT_OK;
     }
     ts_tape tape;
