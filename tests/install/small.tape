@@ -1,0 +1,14 @@
+# A small vesicle for the installed-tree test: nshell 5 (N = 127), 25 active CMC that bind.
+nshell=5
+dmax=1.7
+stepsize=0.15
+xk0=20
+number_of_vertices_with_c0=25
+c0=0.5
+w=1.0
+F=1.0
+mcsweeps=10
+inititer=0
+iterations=2
+random_seed=2024
+quiet=true
