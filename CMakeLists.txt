@@ -104,6 +104,8 @@ file(GLOB TS_APP_SOURCES CONFIGURE_DEPENDS src/app/*.c)
 add_executable(trisurf ${TS_APP_SOURCES})
 target_link_libraries(trisurf PRIVATE ts_api ts_io ts_core)
 
+include(GNUInstallDirs)
+install(TARGETS trisurf RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 if(TS_BUILD_LIBRARY)
   include(cmake/library.cmake)
 endif()

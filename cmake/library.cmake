@@ -69,9 +69,8 @@ endforeach()
 add_library(trisurf::trisurf ALIAS trisurf_shared)
 add_library(trisurf::trisurf_static ALIAS trisurf_static)
 
-# cmake --install: the program, the libraries, the headers, the CMake package and the pkg-config file.
+# cmake --install (the program: root CMakeLists.txt): the libraries, the headers, the CMake package and the pkg-config file.
 set(TS_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/trisurf)
-install(TARGETS trisurf RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS trisurf_shared EXPORT trisurfTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
