@@ -3,10 +3,12 @@
  * bad key and bad value named by file:line:key, bad override, refused restart file, misuse); a fresh
  * vesicle against the exact geometry of the bipyramid; the copies of the mesh arrays against the VTU
  * the API writes (read back with the io layer's reader); a restart written mid-iteration continues bit
- * for bit; and k * mcsweeps API sweeps give the state of the trisurf program after k iterations. */
+ * for bit; k * mcsweeps API sweeps give the state of the trisurf program after k iterations, and the
+ * program continues a restart file the API wrote; handles in two threads give the bits of a serial run. */
 #define _POSIX_C_SOURCE 200809L
 
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -505,6 +507,72 @@ static void same_as_the_program(void)
     ts_sim_destroy(api);
 }
 
+/* The program continues a restart file the API wrote mid-iteration (placed in its folder as dump.bin)
+ * to the end of the tape (21 sweeps), reaching the bits of an API run of 21 sweeps. */
+static void program_continues_an_api_restart(void)
+{
+    const char *tape = tmp_path("cont.tape"), *dir = tmp_path("cont-run");
+    write_file(tape, small_tape);
+    char cmd[1024], dump[512];
+    snprintf(cmd, sizeof cmd, "mkdir -p '%s'", dir);
+    CHECK(system(cmd) == 0);
+    snprintf(dump, sizeof dump, "%s/dump.bin", dir);
+    ts_sim *a = make_sim(small_tape, NULL);
+    if (!a) return;
+    CHECK(ts_sim_step(a, 10) == TS_OK && ts_sim_write_restart(a, dump) == TS_OK);
+    snprintf(cmd, sizeof cmd, "'%s' --tape '%s' -d '%s' >/dev/null", TS_TRISURF_EXE, tape, dir);
+    CHECK(system(cmd) == 0);
+    CHECK(ts_sim_step(a, 11) == TS_OK);
+    ts_sim_def d = ts_sim_default_def();
+    d.restart_path = dump;
+    ts_sim *prog = NULL;
+    CHECK(ts_sim_create(&d, &prog) == TS_OK);
+    if (prog) {
+        snap x, y;
+        take(a, &x);
+        take(prog, &y);
+        CHECK(y.i.sweeps_done == 21 && same_snap(&x, &y));
+        free(x.x);
+        free(y.x);
+    }
+    ts_sim_destroy(prog);
+    ts_sim_destroy(a);
+}
+
+/* Two handles created and stepped at the same time in two threads give the bits of a serial run. */
+typedef struct worker {
+    snap out;
+    int ok;
+} worker;
+
+static void *work(void *arg)
+{
+    worker *w = arg;
+    ts_sim_def d = ts_sim_default_def();
+    d.tape_text = small_tape;
+    ts_sim *s = NULL;
+    w->ok = ts_sim_create(&d, &s) == TS_OK && ts_sim_step(s, 15) == TS_OK;
+    if (w->ok) take(s, &w->out);
+    ts_sim_destroy(s);
+    return NULL;
+}
+
+static void handles_in_parallel_threads(void)
+{
+    worker w[2];
+    memset(w, 0, sizeof w);
+    pthread_t t[2];
+    for (int k = 0; k < 2; k++) CHECK(pthread_create(&t[k], NULL, work, &w[k]) == 0);
+    for (int k = 0; k < 2; k++) pthread_join(t[k], NULL);
+    worker serial;
+    memset(&serial, 0, sizeof serial);
+    work(&serial);
+    CHECK(w[0].ok && w[1].ok && serial.ok);
+    CHECK(same_snap(&w[0].out, &serial.out) && same_snap(&w[1].out, &serial.out));
+    for (int k = 0; k < 2; k++) free(w[k].out.x);
+    free(serial.out.x);
+}
+
 static void cleanup(void)
 {
     char cmd[128];
@@ -523,4 +591,5 @@ static void setup(void)
 
 TEST_MAIN("api", setup, version_and_strings, errors_on_bad_input, misuse_of_a_handle, fresh_vesicle_geometry,
           observables_after_sweeps, getters_fill_only_the_given_size, restart_continues_bit_for_bit,
-          seed_and_overrides, copies_match_the_vtu, same_as_the_program, cleanup)
+          seed_and_overrides, copies_match_the_vtu, same_as_the_program,
+          program_continues_an_api_restart, handles_in_parallel_threads, cleanup)
