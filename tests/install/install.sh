@@ -4,10 +4,11 @@
 # exports exactly the functions trisurf.h declares with TRISURF_API; the installed trisurf runs. Then
 # the prefix is moved (the CMake package and the .pc file must be relocatable) and consumer.c is built
 # four ways: find_package(trisurf) with trisurf::trisurf and trisurf::trisurf_static, pkg-config shared
-# and static (no libtrisurf.so needed at run time); each runs small.tape and checks what it reads.
+# and static (no libtrisurf.so needed at run time); each runs small.tape and checks what it reads. The
+# example of docs/api.md builds and runs.
 # Usage: sh install.sh BUILD_DIR SOURCE_DIR CMAKE CC
 set -eu
-build=$1 src=$2 cmake=$3 cc=$4
+build=$1 src=$(cd "$2" && pwd) cmake=$3 cc=$4
 here=$src/tests/install
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
@@ -69,4 +70,15 @@ libs=$(pkg-config --static --libs trisurf | sed "s|-ltrisurf|$libdir/libtrisurf.
     $(pkg-config --cflags trisurf) $libs || fail "pkg-config static build failed"
 if command -v ldd >/dev/null 2>&1 && ldd "$tmp/pc-static" | grep -q libtrisurf; then fail "the static build needs libtrisurf.so"; fi
 run pkg-static "$tmp/pc-static"
-echo "install.sh: installed tree OK (find_package shared/static, pkg-config shared/static, relocated prefix)"
+# The example of docs/api.md, verbatim: it builds against the installed tree and runs.
+sed -n '/^```c$/,/^```$/p' "$src/docs/api.md" | sed '1d;$d' >"$tmp/example.c"
+[ -s "$tmp/example.c" ] || fail "no C example in docs/api.md"
+# shellcheck disable=SC2046
+"$cc" -std=c11 -Wall -Wextra -pedantic -Werror -o "$tmp/example" "$tmp/example.c" \
+    $(pkg-config --cflags --libs trisurf) -Wl,-rpath,"$libdir" || fail "the example of docs/api.md does not build"
+mkdir -p "$tmp/w-example"
+ln -s "$src/tapes" "$tmp/w-example/tapes"
+(cd "$tmp/w-example" && ./../example >example.out) || fail "the example of docs/api.md fails"
+[ "$(grep -c '^A = .* clusters ' "$tmp/w-example/example.out")" = 10 ] && [ -s "$tmp/w-example/dump.bin" ] &&
+    [ -s "$tmp/w-example/last.vtu" ] || fail "the example of docs/api.md did not print 10 rows and write its files"
+echo "install.sh: installed tree OK (find_package shared/static, pkg-config shared/static, relocated prefix, the docs/api.md example)"
