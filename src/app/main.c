@@ -13,6 +13,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "campaign.h"
 #include "cli.h"
 #include "energy.h"
 #include "population.h"
@@ -543,6 +544,8 @@ out:
 
 int main(int argc, char **argv)
 {
+    if (argc > 1 && strcmp(argv[1], "sweep") == 0) return ts_sweep_main(argc - 1, argv + 1);
+    if (argc > 1 && strcmp(argv[1], "collect") == 0) return ts_collect_main(argc - 1, argv + 1);
     gsl_set_error_handler_off();
     ts_cli cli;
     int rc = ts_cli_parse(argc, argv, &cli, stderr);
