@@ -72,6 +72,11 @@ static void relay(const char *msg, const char *where, FILE *err)
     for (const char *p = msg ? msg : ""; *p;) {
         const char *eol = strchr(p, '\n');
         size_t len = eol ? (size_t)(eol - p) : strlen(p);
+        const char *note = strstr(p, ": note: ");
+        if (note && (!eol || note < eol)) {
+            p += len + (eol ? 1 : 0); /* notes of the base tape (ignored keys) are not the sweep's business */
+            continue;
+        }
         if (strncmp(p, cl, strlen(cl)) == 0)
             fprintf(err, "%s%.*s\n", where, (int)(len - strlen(cl)), p + strlen(cl));
         else
