@@ -589,7 +589,9 @@ int ts_index_read(const char *path, ts_index *x, int *exists, FILE *err)
             }
             x->nkeys = n - 4;
             x->keys = calloc((size_t)x->nkeys + 1, sizeof *x->keys);
-            for (int k = 0; x->keys && k < x->nkeys; k++) x->keys[k] = strdup(f[4 + k]);
+            int ok = x->keys != NULL;
+            for (int k = 0; ok && k < x->nkeys; k++) ok = (x->keys[k] = strdup(f[4 + k])) != NULL;
+            if (!ok) rc = TS_EXIT_INTERNAL;
         } else if (n == 1 && !*f[0]) {
             /* blank line */
         } else {
@@ -624,7 +626,9 @@ int ts_index_read(const char *path, ts_index *x, int *exists, FILE *err)
             q->seed = seed;
             q->folder = strdup(f[1]);
             q->values = calloc((size_t)x->nkeys + 1, sizeof *q->values);
-            for (int k = 0; q->values && k < x->nkeys; k++) q->values[k] = strdup(f[4 + k]);
+            int ok = q->folder && q->values;
+            for (int k = 0; ok && k < x->nkeys; k++) ok = (q->values[k] = strdup(f[4 + k])) != NULL;
+            if (!ok) rc = TS_EXIT_INTERNAL;
         }
         p = next;
     }

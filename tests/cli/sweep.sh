@@ -139,6 +139,31 @@ bash "$sw/run.sh" "$f7" || fail "run.sh $f7"
 "$exe" sweep --status "$sw" > "$tmp/st"
 grep -q '^8 runs: 8 done, 0 running, 0 waiting, 0 failed' "$tmp/st" || fail "status when done: $(cat "$tmp/st")"
 
+# the array script without SLURM: with slurm_pack = 3, task 2 runs runs 6 and 7 side by side, and a
+# TERM to the batch shell reaches both (what --signal=B:TERM@ does before the walltime)
+f6=$(sed -n 7p "$sw/jobs.txt")
+for f in "$f6" "$f7"; do
+    d=$sw/runs/$f; cp "$d/tape" "$tmp/tape.$f"; find "$d" -mindepth 1 ! -name tape -exec rm -rf {} +
+    sed -i 's/^mcsweeps=.*/mcsweeps=200000/' "$d/tape"
+done
+SLURM_ARRAY_TASK_ID=2 bash "$sw/sweep.sbatch" & bp=$!
+n=0
+until [ -s "$sw/runs/$f6/.lock" ] && [ -s "$r7/.lock" ] && [ -s "$sw/runs/$f6/dump.bin" ] && [ -s "$r7/dump.bin" ]; do
+    n=$((n + 1)); [ $n -lt 200 ] || fail "task 2 did not start runs 6 and 7"; sleep 0.05
+done
+sleep 0.3
+kill -TERM $bp; wait $bp; rc=$?
+[ $rc -eq 5 ] || fail "array task after TERM: exit $rc, expected 5"
+for f in "$f6" "$f7"; do
+    d=$sw/runs/$f
+    [ "$(cat "$d/exit.code")" = 5 ] || fail "$f: exit.code $(cat "$d/exit.code") after TERM to the array task"
+    grep -q "slurm job\|run.sh: start" "$d/log.txt" || fail "$f: no log"
+    find "$d" -mindepth 1 ! -name tape -exec rm -rf {} +; cp "$tmp/tape.$f" "$d/tape"
+done
+SLURM_ARRAY_TASK_ID=2 bash "$sw/sweep.sbatch" || fail "array task 2 (short runs)"
+"$exe" sweep --status "$sw" > "$tmp/st"
+grep -q '^8 runs: 8 done, 0 running, 0 waiting, 0 failed' "$tmp/st" || fail "status after task 2: $(cat "$tmp/st")"
+
 # ---- a larger spec adds only the new runs --------------------------------------------------------
 # every existing file and folder stays as it was, apart from runs.csv, jobs.txt, sweep.sbatch, the
 # spec (edited here) and the folders that get new entries
