@@ -78,27 +78,45 @@ static const char *summary_get(const summary *s, const char *name)
     return NULL;
 }
 
-/* Run `trisurf analyze DIR` (this program). Its exit code, or -1. */
-static int run_analyze(const char *dir)
+/* Run `trisurf analyze DIR` (this program). Its exit code, or -1. Its messages are shown only when it
+ * fails (its notes on every snapshot would bury the table's). */
+static int run_analyze(const char *dir, FILE *err)
 {
     char exe[PATH_MAX];
     ssize_t k = readlink("/proc/self/exe", exe, sizeof exe - 1);
     if (k <= 0) return -1;
     exe[k] = '\0';
+    FILE *msg = tmpfile();
     fflush(stdout);
     fflush(stderr);
     pid_t pid = fork();
-    if (pid < 0) return -1;
+    if (pid < 0) {
+        if (msg) fclose(msg);
+        return -1;
+    }
     if (pid == 0) {
-        /* its console output would mix with the table's: keep its errors only */
         if (!freopen("/dev/null", "w", stdout)) _exit(127);
+        if (msg && dup2(fileno(msg), STDERR_FILENO) < 0) _exit(127);
         execl(exe, exe, "analyze", dir, (char *)NULL);
         _exit(127);
     }
-    int st;
+    int st, rc;
     while (waitpid(pid, &st, 0) < 0)
-        if (errno != EINTR) return -1;
-    return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + (WIFSIGNALED(st) ? WTERMSIG(st) : 0);
+        if (errno != EINTR) {
+            if (msg) fclose(msg);
+            return -1;
+        }
+    rc = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + (WIFSIGNALED(st) ? WTERMSIG(st) : 0);
+    if (msg) {
+        if (rc != 0) {
+            rewind(msg);
+            char buf[4096];
+            size_t n;
+            while ((n = fread(buf, 1, sizeof buf, msg)) > 0) fwrite(buf, 1, n, err);
+        }
+        fclose(msg);
+    }
+    return rc;
 }
 
 static int add_name(char ***names, int *n, const char *name)
@@ -184,7 +202,7 @@ int ts_collect_main(int argc, char **argv)
         state[r] = ts_run_state(rdir, detail, sizeof detail);
         struct stat st;
         if (state[r] == TS_ST_DONE && stat(sp, &st) != 0 && analyze) {
-            int a = run_analyze(rdir);
+            int a = run_analyze(rdir, stderr);
             if (a != 0)
                 fprintf(stderr, "trisurf collect: warning: `trisurf analyze %s` failed (exit %d); the run has no summary\n",
                         rdir, a);

@@ -213,6 +213,22 @@ want "2,1,20" "2,0,0,,,,"
 grep -q '^8,0008_w=2_c0=1_xk0=20_r0,0,[0-9]*,2,1,20,waiting,,,' "$sw/collected_runs.csv" || fail "unfinished run row: $(sed -n 10p "$sw/collected_runs.csv")"
 grep -q '^3,.*,done,60,3,1,gas,30,4,1,3,0$' "$sw/collected_runs.csv" || fail "run row 3: $(sed -n 5p "$sw/collected_runs.csv")"
 
+# collect runs `trisurf analyze` on a done run without summary.csv (when analyze is built in)
+if "$exe" analyze --help >/dev/null 2>&1; then
+    f1=$(sed -n 2p "$sw/jobs.txt"); rm "$sw/runs/$f1/summary.csv"
+    cp "$sw/collected.csv" "$tmp/collected.csv"
+    "$exe" collect --no-analyze "$sw" > /dev/null 2>&1 || fail "collect --no-analyze"
+    grep -q "^1,$f1,.*,no-summary," "$sw/collected_runs.csv" || fail "run 1 without summary: $(sed -n 3p "$sw/collected_runs.csv")"
+    [ ! -e "$sw/runs/$f1/summary.csv" ] || fail "--no-analyze ran analyze"
+    "$exe" collect "$sw" > "$tmp/out" 2>&1 || fail "collect with analyze: $(cat "$tmp/out")"
+    [ -s "$sw/runs/$f1/summary.csv" ] || fail "collect did not run analyze on run 1"
+    [ "$(sed -n 2p "$sw/runs/$f1/summary.csv" | cut -d, -f2)" = 3 ] || fail "analyze: not 3 snapshots"
+    grep -q "^1,$f1,.*,done,60,3," "$sw/collected_runs.csv" || fail "run 1 after analyze: $(sed -n 3p "$sw/collected_runs.csv")"
+    printf 'sweeps,snapshots,steady,phase,Q_mean,Q_err,Q_tau,Q_neff,Q_start\n60,3,1,buds,10,2,1,3,0\n' > "$sw/runs/$f1/summary.csv"
+    "$exe" collect --no-analyze "$sw" > /dev/null 2>&1 || fail "collect again"
+    cmp -s "$sw/collected.csv" "$tmp/collected.csv" || fail "collected.csv changed"
+fi
+
 # ---- the phase diagram (python3 + matplotlib) ----------------------------------------------------
 py=
 for p in python3 /usr/bin/python3; do
