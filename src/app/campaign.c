@@ -7,6 +7,7 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <limits.h>
+#include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -25,7 +26,6 @@ typedef struct sbuf {
 
 static void sb_add(sbuf *b, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
-#include <stdarg.h>
 static void sb_add(sbuf *b, const char *fmt, ...)
 {
     if (b->oom) return;
@@ -496,13 +496,13 @@ static int validate(const ts_spec *s, plan *pl, FILE *err)
             ts_tape_clear(&tp);
             if (!pl->text[r]) rc = TS_TAPE_IO_ERROR;
         } else {
-            char *id = ts_run_identity(pl->nkeys, pl->keys, run->values, run->replica);
-            fprintf(err, "%s: error: the run %s (lines", s->path, id ? id : "?");
+            fprintf(err, "%s: error: the run", s->path);
+            for (int k = 0; k < pl->nkeys; k++) fprintf(err, "%s%s=%s", k ? "," : " ", pl->keys[k], run->values[k]);
+            fprintf(err, " replica %d (lines", run->replica);
             for (int a = 0; a < s->naxes; a++) fprintf(err, " %d", s->axes[a].line);
             fprintf(err, ") is refused by the tape checks:\n");
             relay(msg, "  <command-line>", err);
-            free(id);
-            errors++;
+            if (++errors == 20) fprintf(err, "%s: note: the other runs are not checked after 20 refused ones\n", s->path);
         }
         free(msg);
         free(ov);

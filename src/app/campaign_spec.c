@@ -149,17 +149,6 @@ uint64_t ts_run_seed(uint64_t base_seed, int replica, int nkeys, char *const *ke
     return h ? h : 1;
 }
 
-char *ts_run_identity(int nkeys, char *const *keys, char *const *values, int replica)
-{
-    size_t n = 32;
-    for (int k = 0; k < nkeys; k++) n += strlen(keys[k]) + strlen(values[k]) + 2;
-    char *s = malloc(n), *p = s;
-    if (!s) return NULL;
-    for (int k = 0; k < nkeys; k++) p += sprintf(p, "%s%s=%s", k ? "," : "", keys[k], values[k]);
-    sprintf(p, ";%d", replica);
-    return s;
-}
-
 char *ts_run_folder(int index, int nkeys, char *const *keys, char *const *values, int replica)
 {
     size_t n = 48;

@@ -58,9 +58,6 @@ char **ts_spec_keys(const ts_spec *s, int *nkeys);
  * spec order), folded to 47 bits, never 0. */
 uint64_t ts_run_seed(uint64_t base_seed, int replica, int nkeys, char *const *keys, char *const *values);
 
-/* The run's identity, "k1=v1,k2=v2,...;replica" (malloc'ed). */
-char *ts_run_identity(int nkeys, char *const *keys, char *const *values, int replica);
-
 /* The run's folder name: "NNNN_k1=v1_k2=v2_rR", characters outside [A-Za-z0-9.+=-] as '_'. */
 char *ts_run_folder(int index, int nkeys, char *const *keys, char *const *values, int replica);
 

@@ -42,7 +42,7 @@ bad no-base 2 "spec:1: error: no 'base = TAPE' line" 'output = out-dir'
 bad missing-base 1 "spec:1: error: the base tape" 'base = nosuch.tape' 'output = out-dir'
 # each value alone is fine with the base tape (nshell 4, N = 82; 10 CMC), the combination nshell 3
 # (N = 47) with 60 CMC is not
-bad combination 2 "error: the run nshell=3,number_of_vertices_with_c0=60;0 (lines 3 4) is refused" \
+bad combination 2 "error: the run nshell=3,number_of_vertices_with_c0=60 replica 0 (lines 3 4) is refused" \
     'base = tape' 'output = out-dir' 'vary nshell = 3 4' 'vary number_of_vertices_with_c0 = 10, 60'
 grep -q "exceeds the number of vertices" "$tmp/bad-combination/err" || fail "the combination's reason is not shown"
 
