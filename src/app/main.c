@@ -16,6 +16,7 @@
 #include <trisurf/trisurf.h>
 
 #include "analyze.h"
+#include "campaign.h"
 #include "cli.h"
 #include "energy.h"
 #include "population.h"
@@ -573,6 +574,8 @@ out:
 int main(int argc, char **argv)
 {
     gsl_set_error_handler_off();
+    if (argc > 1 && strcmp(argv[1], "sweep") == 0) return ts_sweep_main(argc - 1, argv + 1);
+    if (argc > 1 && strcmp(argv[1], "collect") == 0) return ts_collect_main(argc - 1, argv + 1);
     if (argc > 1 && strcmp(argv[1], "analyze") == 0) return ts_analyze_main(argc - 1, argv + 1);
     if (argc > 1 && strcmp(argv[1], "plot") == 0) return ts_plot_main(argc - 1, argv + 1);
     ts_cli cli;
