@@ -315,6 +315,7 @@ static int run(const ts_cli *cli, ts_tape *tape)
         if (np.nspecies == 0) ts_params_legacy_species(&np);
         int bad = ts_resume_check(&op, &np, tape->path, stderr);
         int changed = bad ? 0 : apply_tape(&v, &old_tape.p, p);
+        ts_pvd_legacy_times(meta.frame_name, meta.frame_step, meta.nframes, meta.inititer, old_tape.p.mcsweeps);
         ts_tape_clear(&old_tape);
         if (bad) {
             fprintf(stderr, "trisurf: error: the tape does not fit the run in %s (see docs/restart.md); "
@@ -490,15 +491,16 @@ static int run(const ts_cli *cli, ts_tape *tape)
             char name[64];
             snprintf(name, sizeof name, "timestep_%06ld.vtu", k);
             char *path = join(cli->dir, name);
-            if (!path || ts_vtu_write(path, &v, tape->text, meta.seed, it, stderr) != 0) status = TS_EXIT_IO;
+            const long sweeps = (long)meta.sweeps_done; /* the snapshot's time (docs/output.md) */
+            if (!path || ts_vtu_write_at(path, &v, tape->text, meta.seed, it, sweeps, stderr) != 0) status = TS_EXIT_IO;
             free(path);
             if (status) break;
             /* frames of iterations that are being run again are replaced, so the PVD lists this history */
-            while (meta.nframes > 0 && meta.frame_step[meta.nframes - 1] >= k) {
+            while (meta.nframes > 0 && meta.frame_step[meta.nframes - 1] >= sweeps) {
                 meta.nframes--;
                 free(meta.frame_name[meta.nframes]);
             }
-            if (ts_restart_meta_add_frame(&meta, name, k) != 0) {
+            if (ts_restart_meta_add_frame(&meta, name, sweeps) != 0) {
                 status = TS_EXIT_INTERNAL;
                 break;
             }

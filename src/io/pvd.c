@@ -2,6 +2,7 @@
 #include "pvd.h"
 
 #include <stdbool.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "vtu.h"
@@ -21,4 +22,19 @@ int ts_pvd_write(const char *path, const char *const *files, const long *timeste
     }
     fputs("</Collection>\n</VTKFile>\n", f.fp);
     return ts_atomic_commit(&f, err) == TS_VTU_OK ? 0 : 1;
+}
+
+size_t ts_pvd_legacy_times(char *const *names, long *times, size_t n, long inititer, long mcsweeps)
+{
+    size_t changed = 0;
+    for (size_t i = 0; i < n; i++) {
+        const char *s = names[i];
+        if (strncmp(s, "timestep_", 9) != 0) continue;
+        char *end;
+        long k = strtol(s + 9, &end, 10);
+        if (end == s + 9 || strcmp(end, ".vtu") != 0 || k < 0 || times[i] != k) continue;
+        times[i] = (k + inititer + 1) * mcsweeps;
+        changed++;
+    }
+    return changed;
 }

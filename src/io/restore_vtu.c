@@ -38,6 +38,7 @@ typedef struct rctx {
     ts_vtu_reader *r;
     ts_vesicle *v;
     int32_t nv;
+    bool omits; /* ours with <trisurf winding>: arrays the tape does not use are left out (output.md) */
 } rctx;
 
 static int refuse(const rctx *c, const char *fmt, ...) TS_PRINTF(2, 3);
@@ -610,14 +611,31 @@ static int check_field_stars(rctx *c)
 static int read_topology(rctx *c)
 {
     ts_mesh *m = &c->v->m;
-    if (triangle_volume(m) < 0.0) {
+    /* our snapshots since winding="outward" write the triangles (a, c, b) of the inward mesh (a, b, c),
+     * for ParaView; older ones, and the field's, write them inward */
+    char *winding = NULL;
+    int wrc = get_attribute(c, "trisurf", "winding", &winding);
+    if (wrc != TS_RESTORE_OK && wrc != ABSENT) return wrc;
+    const bool declared_out = winding && strcmp(winding, "outward") == 0;
+    if (winding && !declared_out && strcmp(winding, "inward") != 0) {
+        wrc = refuse(c, "<trisurf winding=\"%.40s\">: expected \"outward\" or \"inward\"", winding);
+        free(winding);
+        return wrc;
+    }
+    c->omits = winding != NULL;
+    free(winding);
+    const bool outward = triangle_volume(m) < 0.0;
+    if (outward) {
         for (int32_t t = 0; t < m->nt; t++) {
             int32_t s = m->tri[t][1];
             m->tri[t][1] = m->tri[t][2];
             m->tri[t][2] = s;
         }
-        note(c, "the triangles were oriented outwards; reversed to the inward convention of reference-model.md §2.2");
     }
+    if (outward != declared_out)
+        note(c, "the triangles were oriented %s%s; %s", outward ? "outwards" : "inwards",
+             declared_out ? " although <trisurf winding=\"outward\"> says otherwise" : "",
+             outward ? "reversed to the inward convention of reference-model.md §2.2" : "taken as they are");
     int rc = read_our_rings(c);
     bool ours = rc == TS_RESTORE_OK;
     if (rc == ABSENT) rc = read_field_rings(c);
@@ -658,8 +676,9 @@ static bool same_kind(const ts_vesicle *v, int32_t i, uint8_t type, double c0, d
  * kappa), numbered 1, 2, ... in order of first appearance. A new species that matches a species of the
  * tape (same five values) is that species' entry; otherwise it copies the tape's species 1 (species 0
  * if there is none) for the per-species settings (force model, Vicsek, inhibitor) and takes the five
- * values, kappa2 and adhesion from its first vertex. The binding table follows the matches. */
-static int derive_species(rctx *c, bool have_kappa2)
+ * values, kappa2 and adhesion (if the file has adhesion_strength) from its first vertex. The binding
+ * table follows the matches. */
+static int derive_species(rctx *c, bool have_kappa2, bool have_adw)
 {
     ts_vesicle *v = c->v;
     const ts_params tape = v->p; /* the tape's table (legacy keys already expanded) */
@@ -701,7 +720,7 @@ static int derive_species(rctx *c, bool have_kappa2)
             sp.f = v->f[i];
             sp.kappa = v->vr[i].kappa;
             if (have_kappa2) sp.kappa2 = v->kappa2[i];
-            sp.adhesion = v->adw[i];
+            if (have_adw) sp.adhesion = v->adw[i];
         }
         v->p.species[k] = sp;
     }
@@ -745,50 +764,72 @@ static int read_point_data(rctx *c)
     free(a);
     if (rc) return rc;
 
+    /* Our writer leaves out direct_force when no species has a force and adhesion_strength when
+     * adhesion is off. Then f is 0 (what the omission means) and ad_w (unused) the vertex's species'
+     * value, from the file's species array, or from the derived table without one. */
+    double *sp = NULL;
+    rc = get_array(c, "species", nv, 1, false, NULL, &sp, NULL);
+    if (rc && rc != ABSENT) return rc;
+    const bool have_species = rc == TS_RESTORE_OK;
+    rc = TS_RESTORE_OK;
+
     const size_t rec = TS_VREC_STRIDE;
     const struct {
         const char *name;
         double *dst;
         size_t stride; /* 1: an array; rec: a field of the vertex records */
         bool required;
+        bool omissible; /* our writer leaves it out when the tape does not use it */
         const char *what;
     } reals[] = {
-        {"spontaneous_curvature", &v->vr[0].c0, rec, true, "c0 of each vertex"},
-        {"bonding_strength", v->w, 1, true, "w of each vertex"},
-        {"direct_force", v->f, 1, true, "the active force f of each vertex"},
-        {"adhesion_strength", v->adw, 1, true, "ad_w of each vertex"},
-        {"bending_modulus", &v->vr[0].kappa, rec, true, "kappa of each vertex"},
-        {"second_bending_modulus", v->kappa2, 1, false, NULL},
+        {"spontaneous_curvature", &v->vr[0].c0, rec, true, false, "c0 of each vertex"},
+        {"bonding_strength", v->w, 1, true, false, "w of each vertex"},
+        {"direct_force", v->f, 1, true, true, "the active force f of each vertex"},
+        {"adhesion_strength", v->adw, 1, true, true, "ad_w of each vertex"},
+        {"bending_modulus", &v->vr[0].kappa, rec, true, false, "kappa of each vertex"},
+        {"second_bending_modulus", v->kappa2, 1, false, false, NULL},
     };
-    bool have_kappa2 = false;
-    for (size_t k = 0; k < sizeof reals / sizeof reals[0]; k++) {
-        rc = get_array(c, reals[k].name, nv, 1, reals[k].required, reals[k].what, &a, NULL);
-        if (rc == ABSENT) continue;
-        if (rc) return rc;
+    bool have_kappa2 = false, have_f = true, have_adw = true;
+    for (size_t k = 0; k < sizeof reals / sizeof reals[0] && !rc; k++) {
+        const bool required = reals[k].required && !(c->omits && reals[k].omissible);
+        rc = get_array(c, reals[k].name, nv, 1, required, reals[k].what, &a, NULL);
+        if (rc == ABSENT) {
+            rc = TS_RESTORE_OK;
+            if (reals[k].dst == v->f) have_f = false;
+            if (reals[k].dst == v->adw) have_adw = false;
+            continue;
+        }
+        if (rc) break;
         for (size_t i = 0; i < nv && !rc; i++) {
             if (!isfinite(a[i])) rc = refuse(c, "DataArray '%s': vertex %zu has a non-finite value", reals[k].name, i);
             reals[k].dst[i * reals[k].stride] = a[i];
         }
         free(a);
-        if (rc) return rc;
         if (reals[k].dst == v->kappa2) have_kappa2 = true;
     }
+    if (rc) {
+        free(sp);
+        return rc;
+    }
 
-    rc = get_array(c, "species", nv, 1, false, NULL, &a, NULL);
-    if (rc == ABSENT) {
-        rc = derive_species(c, have_kappa2);
-    } else if (rc == TS_RESTORE_OK) {
+    if (!have_f)
+        for (size_t i = 0; i < nv; i++) v->f[i] = 0.0;
+    if (!have_species) {
+        rc = derive_species(c, have_kappa2, have_adw);
+    } else {
         for (size_t i = 0; i < nv && !rc; i++) {
             int64_t s;
-            if (!as_int(a[i], 0, v->p.nspecies - 1, &s))
+            if (!as_int(sp[i], 0, v->p.nspecies - 1, &s))
                 rc = refuse(c, "DataArray 'species': vertex %zu has species %.17g, but the tape defines species 0 to "
                                "%d",
-                            i, a[i], v->p.nspecies - 1);
+                            i, sp[i], v->p.nspecies - 1);
             else v->species[i] = (uint8_t)s;
         }
-        free(a);
+        free(sp);
     }
     if (rc) return rc;
+    if (!have_adw)
+        for (size_t i = 0; i < nv; i++) v->adw[i] = v->p.species[v->species[i]].adhesion;
     for (int s = 0; s < TS_MAX_SPECIES; s++) v->p.species_count[s] = 0;
     for (size_t i = 0; i < nv; i++)
         if (v->species[i] > 0) v->p.species_count[v->species[i]]++;

@@ -25,6 +25,7 @@
 #include <zlib.h>
 
 #include "b64.h"
+#include "clusters.h"
 #include "ts_version.h"
 
 /* Uncompressed block size (VTK's default) and zlib level: level 1 costs a third of level 6's time on
@@ -315,7 +316,9 @@ static void src_fill(vtu_src *s, size_t first, size_t n, uint8_t *out)
     case SRC_CONN:
         for (size_t i = 0; i < n; i++) {
             size_t k = first + i;
-            int32_t x = k < 2 * nb ? m->bond[k / 2][k % 2] : m->tri[(k - 2 * nb) / 3][(k - 2 * nb) % 3];
+            /* triangles (a, b, c) of the inward mesh are written (a, c, b): outward in the file */
+            static const int corner[3] = {0, 2, 1};
+            int32_t x = k < 2 * nb ? m->bond[k / 2][k % 2] : m->tri[(k - 2 * nb) / 3][corner[(k - 2 * nb) % 3]];
             st_u64(out + 8 * i, (uint64_t)(int64_t)x);
         }
         break;
@@ -497,12 +500,44 @@ static void write_real_element(FILE *fp, const char *tag, double x)
     fprintf(fp, "<%s>%.17e</%s>\n", tag, x, tag);
 }
 
+/* Which optional arrays a snapshot of v carries (docs/output.md, "Arrays a run does not use"): an array
+ * whose term the tape switches off would hold a constant that means nothing (adhesion_strength 1000
+ * with adhesion off), so it is left out. Decided from the tape's parameters and species table only,
+ * never from the current values, so every snapshot of a run has the same arrays. */
+typedef struct vtu_arrays {
+    bool adhesion; /* adhesion_strength, adhesion_energy */
+    bool force;    /* direct_force, force */
+    bool gauss;    /* second_curvature, second_bending_modulus */
+    bool stretch;  /* stretching_energy */
+} vtu_arrays;
+
+static vtu_arrays arrays_of(const ts_vesicle *v)
+{
+    const ts_params *p = &v->p;
+    vtu_arrays a = {.adhesion = p->adhesion_on,
+                    .gauss = p->curvature_model == 1 || p->curvature_model == 2,
+                    .stretch = p->stretch_on};
+    for (int s = 0; s < p->nspecies && s < TS_MAX_SPECIES; s++) a.force |= p->species[s].f != 0.0;
+    /* a state whose vertices carry a force the table does not know (edited, restored) still shows it */
+    for (int32_t i = 0; !a.force && v->f && i < v->m.nv; i++) a.force = v->f[i] != 0.0;
+    return a;
+}
+
+/* A one-tuple FieldData array in ASCII. */
+static void field_value(FILE *fp, const char *type, const char *name, const char *fmt, double x)
+{
+    fprintf(fp, "<DataArray type=\"%s\" Name=\"%s\" NumberOfTuples=\"1\" format=\"ascii\">", type, name);
+    fprintf(fp, fmt, x);
+    fputs("</DataArray>\n", fp);
+}
+
 static void write_vesicle(vtu_out *o, const ts_vesicle *v, const char *tape_text, uint64_t seed,
-                          long iteration)
+                          long iteration, long sweeps, const int32_t *cluster)
 {
     FILE *fp = o->fp;
     const ts_mesh *m = &v->m;
     const size_t nv = (size_t)m->nv, nb = (size_t)m->nb, nt = (size_t)m->nt;
+    const vtu_arrays want = arrays_of(v);
     size_t nring = 0;
     for (size_t i = 0; i < nv; i++) nring += (size_t)m->nn[i];
 
@@ -515,7 +550,7 @@ static void write_vesicle(vtu_out *o, const ts_vesicle *v, const char *tape_text
     fputs("</tape>\n", fp);
 
     fprintf(fp, "<trisurf nvtx=\"%zu\" nbond=\"%zu\" ntria=\"%zu\" seed=\"%" PRIu64
-                "\" iteration=\"%ld\" version=\"",
+                "\" iteration=\"%ld\" winding=\"outward\" version=\"",
             nv, nb, nt, seed, iteration);
     const char *version = TS_VERSION " " TS_GIT_REVISION;
     ts_xml_write_escaped(fp, version, strlen(version), true);
@@ -528,29 +563,46 @@ static void write_vesicle(vtu_out *o, const ts_vesicle *v, const char *tape_text
     put(o, v, "triangle_star", 1, SRC_STAR, NULL, nring);
     fputs("</trisurf>\n", fp);
 
-    fprintf(fp, "<UnstructuredGrid>\n<Piece NumberOfPoints=\"%zu\" NumberOfCells=\"%zu\">\n", nv,
-            nb + nt);
-    fputs("<PointData Scalars=\"vertices_idx\" Vectors=\"force\">\n", fp);
+    fputs("<UnstructuredGrid>\n<FieldData>\n", fp);
+    if (sweeps >= 0) {
+        field_value(fp, "Float64", "TimeValue", "%.17g", (double)sweeps);
+        field_value(fp, "Int64", "sweeps", "%.0f", (double)sweeps);
+    }
+    field_value(fp, "Int64", "iteration", "%.0f", (double)iteration);
+    /* species names: a String array, one tuple per species, each written as its byte values and a 0 */
+    const int ns = v->p.nspecies < TS_MAX_SPECIES ? v->p.nspecies : TS_MAX_SPECIES;
+    fprintf(fp, "<DataArray type=\"String\" Name=\"species_names\" NumberOfTuples=\"%d\" format=\"ascii\">", ns);
+    for (int k = 0; k < ns; k++) {
+        const char *name = v->p.species[k].name;
+        size_t len = strnlen(name, sizeof v->p.species[k].name);
+        for (size_t q = 0; q < len; q++) fprintf(fp, "%u ", (unsigned)(unsigned char)name[q]);
+        fputs(k + 1 < ns ? "0 " : "0", fp);
+    }
+    fputs("</DataArray>\n</FieldData>\n", fp);
+
+    fprintf(fp, "<Piece NumberOfPoints=\"%zu\" NumberOfCells=\"%zu\">\n", nv, nb + nt);
+    fprintf(fp, "<PointData Scalars=\"species\" Normals=\"normal\"%s>\n", want.force ? " Vectors=\"force\"" : "");
     put(o, v, "vertices_idx", 1, SRC_INDEX, NULL, nv);
     put(o, v, "type", 1, SRC_U8, v->type, nv);
     put(o, v, "spontaneous_curvature", 1, SRC_REC, rec_field(v, offsetof(ts_vrec, c0)), nv);
     put(o, v, "bonding_strength", 1, SRC_F64, v->w, nv);
-    put(o, v, "direct_force", 1, SRC_F64, v->f, nv);
-    put(o, v, "adhesion_strength", 1, SRC_F64, v->adw, nv);
+    if (want.force) put(o, v, "direct_force", 1, SRC_F64, v->f, nv);
+    if (want.adhesion) put(o, v, "adhesion_strength", 1, SRC_F64, v->adw, nv);
     put(o, v, "curvature", 1, SRC_REC, rec_field(v, offsetof(ts_vrec, curv)), nv);
-    put(o, v, "second_curvature", 1, SRC_F64, v->gauss, nv);
+    if (want.gauss) put(o, v, "second_curvature", 1, SRC_F64, v->gauss, nv);
     put(o, v, "bending_modulus", 1, SRC_REC, rec_field(v, offsetof(ts_vrec, kappa)), nv);
-    put(o, v, "second_bending_modulus", 1, SRC_F64, v->kappa2, nv);
+    if (want.gauss) put(o, v, "second_bending_modulus", 1, SRC_F64, v->kappa2, nv);
     put(o, v, "bending_energy", 1, SRC_REC, rec_field(v, offsetof(ts_vrec, ebend)), nv);
     put(o, v, "normal", 3, SRC_REC, rec_field(v, offsetof(ts_vrec, normal)), 3 * nv);
-    put(o, v, "force", 3, SRC_F64, v->fdir ? &v->fdir[0][0] : NULL, 3 * nv);
+    if (want.force) put(o, v, "force", 3, SRC_F64, v->fdir ? &v->fdir[0][0] : NULL, 3 * nv);
     put(o, v, "species", 1, SRC_U8, v->species, nv);
     put(o, v, "vertex_area", 1, SRC_REC, rec_field(v, offsetof(ts_vrec, area)), nv);
     put(o, v, "mean_curvature", 1, SRC_MEAN_CURV, NULL, nv);
-    put(o, v, "adhesion_energy", 1, SRC_F64, v->eadh, nv);
+    if (want.adhesion) put(o, v, "adhesion_energy", 1, SRC_F64, v->eadh, nv);
+    put(o, v, "cluster_id", 1, SRC_I32, cluster, nv);
     fputs("</PointData>\n<CellData Scalars=\"bonding_energy\">\n", fp);
     put(o, v, "bonding_energy", 1, SRC_CELL_BOND, NULL, nb + nt);
-    put(o, v, "stretching_energy", 1, SRC_CELL_TRI, NULL, nb + nt);
+    if (want.stretch) put(o, v, "stretching_energy", 1, SRC_CELL_TRI, NULL, nb + nt);
     fputs("</CellData>\n<Points>\n", fp);
     put(o, v, "Koordinate tock", 3, SRC_F64, &m->x[0][0], 3 * nv);
     fputs("</Points>\n<Cells>\n", fp);
@@ -560,8 +612,8 @@ static void write_vesicle(vtu_out *o, const ts_vesicle *v, const char *tape_text
     fputs("</Cells>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n", fp);
 }
 
-int ts_vtu_write(const char *path, const ts_vesicle *v, const char *tape_text, uint64_t seed,
-                 long iteration, FILE *err)
+int ts_vtu_write_at(const char *path, const ts_vesicle *v, const char *tape_text, uint64_t seed,
+                    long iteration, long sweeps, FILE *err)
 {
     /* the largest array is the connectivity */
     size_t maxbytes = 8 * (2 * (size_t)v->m.nb + 3 * (size_t)v->m.nt);
@@ -572,13 +624,16 @@ int ts_vtu_write(const char *path, const ts_vesicle *v, const char *tape_text, u
     o.raw = malloc(VTU_BLOCK_SIZE);
     o.comp = malloc(o.comp_cap);
     o.text = malloc(ts_b64_encoded_size(VTU_B64_CHUNK));
+    int32_t *cluster = malloc(sizeof(int32_t) * (size_t)ts_clusters_workspace_len(v->m.nv));
     int rc = TS_VTU_ENOMEM;
     ts_atomic_file f;
-    if (o.raw && o.comp && o.text) {
+    if (o.raw && o.comp && o.text && cluster) {
+        ts_cluster_stats cs;
+        ts_clusters(&v->m, v->species, cluster, &cs); /* cluster[0..nv): cluster index, -1 bare */
         rc = ts_atomic_open(&f, path, err);
         if (rc == TS_VTU_OK) {
             o.fp = f.fp;
-            write_vesicle(&o, v, tape_text, seed, iteration);
+            write_vesicle(&o, v, tape_text, seed, iteration, sweeps, cluster);
             if (o.oom) {
                 ts_atomic_abort(&f);
                 rc = TS_VTU_ENOMEM;
@@ -594,7 +649,14 @@ int ts_vtu_write(const char *path, const ts_vesicle *v, const char *tape_text, u
     free(o.raw);
     free(o.comp);
     free(o.text);
+    free(cluster);
     return rc;
+}
+
+int ts_vtu_write(const char *path, const ts_vesicle *v, const char *tape_text, uint64_t seed,
+                 long iteration, FILE *err)
+{
+    return ts_vtu_write_at(path, v, tape_text, seed, iteration, -1, err);
 }
 
 /* ---------------------------------------------------------------------------------------------

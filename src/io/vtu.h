@@ -29,6 +29,13 @@ enum {
 int ts_vtu_write(const char *path, const ts_vesicle *v, const char *tape_text, uint64_t seed,
                  long iteration, FILE *err);
 
+/* The same, for a snapshot of a run that has done `sweeps` Monte Carlo sweeps in all (inititer
+ * iterations and earlier segments of a continued run included): its FieldData then holds TimeValue
+ * and sweeps = sweeps, which ParaView takes as the file's time. ts_vtu_write is this with sweeps = -1,
+ * "unknown": no TimeValue and no sweeps. */
+int ts_vtu_write_at(const char *path, const ts_vesicle *v, const char *tape_text, uint64_t seed,
+                    long iteration, long sweeps, FILE *err);
+
 /* Read the DataArray called name (first in document order; the name "Points" also finds the array of
  * the <Points> element, whatever it is called) from the VTU at path. On success *out is a malloc'ed
  * array of (*n) * (*ncomp) doubles, tuple by tuple: *n is the number of tuples, *ncomp the number of
