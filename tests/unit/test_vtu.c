@@ -257,13 +257,31 @@ static void vtu_decodes_to_state(void)
     uint8_t *types = malloc(nb + nt);
     size_t k = 0;
     for (size_t b = 0; b < nb; b++) conn[k++] = v.m.bond[b][0], conn[k++] = v.m.bond[b][1];
-    for (size_t t = 0; t < nt; t++)
-        for (int j = 0; j < 3; j++) conn[k++] = v.m.tri[t][j];
     for (size_t c = 0; c < nb + nt; c++) {
         offs[c] = (c ? offs[c - 1] : 0) + (c < nb ? 2 : 3);
         types[c] = c < nb ? 3 : 5;
     }
-    CHECK(array_equals(doc, "connectivity", conn, sizeof *conn * k));
+    /* connectivity: the bonds as stored, then triangle t with the corners of v.m.tri[t], wound
+     * outward (checked geometrically in vtu_paraview_view) */
+    size_t cbytes = 0;
+    xmlNodePtr cnode = find(root, "DataArray", "connectivity");
+    unsigned char *cb = cnode ? decode_node(cnode, &cbytes) : NULL;
+    CHECK(cb && cbytes == sizeof *conn * (2 * nb + 3 * nt));
+    if (cb && cbytes == sizeof *conn * (2 * nb + 3 * nt)) {
+        CHECK(memcmp(cb, conn, sizeof *conn * k) == 0);
+        bool same_corners = true;
+        for (size_t t = 0; t < nt; t++) {
+            int64_t c3[3];
+            memcpy(c3, cb + sizeof *conn * (k + 3 * t), sizeof c3);
+            for (int j = 0; j < 3; j++)
+                same_corners &= c3[j] == v.m.tri[t][0] || c3[j] == v.m.tri[t][1] || c3[j] == v.m.tri[t][2];
+            same_corners &= c3[0] != c3[1] && c3[1] != c3[2] && c3[0] != c3[2];
+        }
+        CHECK(same_corners);
+        memcpy(conn + k, cb + sizeof *conn * k, sizeof *conn * 3 * nt);
+        k += 3 * nt;
+    }
+    free(cb);
     CHECK(array_equals(doc, "offsets", offs, sizeof *offs * (nb + nt)));
     CHECK(array_equals(doc, "types", types, nb + nt));
 
@@ -279,22 +297,20 @@ static void vtu_decodes_to_state(void)
     CHECK(array_equals(doc, "spontaneous_curvature", rec_field(&v, offsetof(ts_vrec, c0), 1, d), 8 * nv));
     CHECK(array_equals(doc, "bonding_strength", v.w, 8 * nv));
     CHECK(array_equals(doc, "direct_force", v.f, 8 * nv));
-    CHECK(array_equals(doc, "adhesion_strength", v.adw, 8 * nv));
+    /* adhesion, the Gaussian term and stretching are off in this tape: their arrays are left out */
+    CHECK(!find(root, "DataArray", "adhesion_strength") && !find(root, "DataArray", "adhesion_energy"));
+    CHECK(!find(root, "DataArray", "second_curvature") && !find(root, "DataArray", "second_bending_modulus"));
+    CHECK(!find(root, "DataArray", "stretching_energy"));
     CHECK(array_equals(doc, "curvature", rec_field(&v, offsetof(ts_vrec, curv), 1, d), 8 * nv));
-    CHECK(array_equals(doc, "second_curvature", v.gauss, 8 * nv));
     CHECK(array_equals(doc, "bending_modulus", rec_field(&v, offsetof(ts_vrec, kappa), 1, d), 8 * nv));
-    CHECK(array_equals(doc, "second_bending_modulus", v.kappa2, 8 * nv));
     CHECK(array_equals(doc, "bending_energy", rec_field(&v, offsetof(ts_vrec, ebend), 1, d), 8 * nv));
     CHECK(array_equals(doc, "normal", rec_field(&v, offsetof(ts_vrec, normal), 3, d), 24 * nv));
     CHECK(array_equals(doc, "force", v.fdir, 24 * nv));
     CHECK(array_equals(doc, "vertex_area", rec_field(&v, offsetof(ts_vrec, area), 1, d), 8 * nv));
-    CHECK(array_equals(doc, "adhesion_energy", v.eadh, 8 * nv));
     for (size_t i = 0; i < nv; i++) d[i] = v.vr[i].curv / (2.0 * v.vr[i].area);
     CHECK(array_equals(doc, "mean_curvature", d, 8 * nv));
     for (size_t c = 0; c < nb + nt; c++) d[c] = c < nb ? v.ebind[c] : 0.0;
     CHECK(array_equals(doc, "bonding_energy", d, 8 * (nb + nt)));
-    for (size_t c = 0; c < nb + nt; c++) d[c] = c < nb ? 0.0 : v.estretch[c - nb];
-    CHECK(array_equals(doc, "stretching_energy", d, 8 * (nb + nt)));
 
     /* topology for restores: ring sizes, rings and stars in cyclic order */
     for (size_t i = 0; i < nv; i++) i32[i] = v.m.nn[i];
@@ -351,6 +367,212 @@ static void vtu_decodes_to_state(void)
     free(d);
     free(ring);
     free(star);
+    ts_vesicle_free(&v);
+}
+
+/* Decoded Int64/Int32/Float64 DataArray of our binary file as doubles (via the decoder above). */
+static double *decoded(xmlDocPtr doc, const char *name, const char *type, size_t *n)
+{
+    xmlNodePtr node = find(xmlDocGetRootElement(doc), "DataArray", name);
+    size_t nbytes = 0;
+    unsigned char *b = node ? decode_node(node, &nbytes) : NULL;
+    if (!b) return NULL;
+    size_t es = strcmp(type, "Int32") == 0 ? 4 : 8;
+    *n = nbytes / es;
+    double *out = malloc(sizeof *out * (*n + 1));
+    for (size_t i = 0; out && i < *n; i++) {
+        if (es == 4) {
+            int32_t x;
+            memcpy(&x, b + 4 * i, 4);
+            out[i] = x;
+        } else if (strcmp(type, "Int64") == 0) {
+            int64_t x;
+            memcpy(&x, b + 8 * i, 8);
+            out[i] = (double)x;
+        } else {
+            memcpy(&out[i], b + 8 * i, 8);
+        }
+    }
+    free(b);
+    return out;
+}
+
+/* Text of the FieldData array called name, or NULL (xmlFree it). */
+static xmlChar *field_text(xmlDocPtr doc, const char *name)
+{
+    xmlNodePtr fd = find(xmlDocGetRootElement(doc), "FieldData", NULL);
+    xmlNodePtr a = fd ? find(fd->children, "DataArray", name) : NULL;
+    return a ? xmlNodeGetContent(a) : NULL;
+}
+
+static int32_t uf_find(int32_t *up, int32_t i)
+{
+    while (up[i] != i) i = up[i] = up[up[i]];
+    return i;
+}
+
+/* What ParaView is told and what it computes: Scalars and Normals declared; the triangles wound
+ * outward (counter-clockwise seen from outside: (b - a) x (c - a) points away from the centre), so
+ * normals generated from them agree with `normal`; FieldData with the time, the iteration and the
+ * species names; cluster_id the connected components of the CMC through bonds. */
+static void vtu_paraview_view(void)
+{
+    ts_vesicle v;
+    CHECK(make_vesicle(&v) == 0);
+    if (!host_little_endian()) return;
+    const char *path = tmp_path("timestep_000007.vtu");
+    CHECK(ts_vtu_write_at(path, &v, tape, 1234, 7, 123456, stderr) == 0);
+    xmlDocPtr doc = xmlReadFile(path, NULL, XML_PARSE_NONET | XML_PARSE_HUGE);
+    CHECK(doc != NULL);
+    if (!doc) return;
+    xmlNodePtr root = xmlDocGetRootElement(doc);
+    xmlNodePtr pd = find(root, "PointData", NULL);
+    xmlChar *sc = pd ? xmlGetProp(pd, (const xmlChar *)"Scalars") : NULL;
+    xmlChar *no = pd ? xmlGetProp(pd, (const xmlChar *)"Normals") : NULL;
+    CHECK(sc && strcmp((const char *)sc, "species") == 0);
+    CHECK(no && strcmp((const char *)no, "normal") == 0);
+    xmlFree(sc);
+    xmlFree(no);
+
+    const size_t nv = (size_t)v.m.nv, nb = (size_t)v.m.nb, nt = (size_t)v.m.nt;
+    size_t nc = 0, nn = 0, np = 0;
+    double *conn = decoded(doc, "connectivity", "Int64", &nc);
+    double *normal = decoded(doc, "normal", "Float64", &nn);
+    double *x = decoded(doc, "Koordinate tock", "Float64", &np);
+    CHECK(conn && nc == 2 * nb + 3 * nt && normal && nn == 3 * nv && x && np == 3 * nv);
+    if (conn && nc == 2 * nb + 3 * nt && normal && nn == 3 * nv && x && np == 3 * nv) {
+        double centre[3] = {0, 0, 0};
+        for (size_t i = 0; i < nv; i++)
+            for (int k = 0; k < 3; k++) centre[k] += x[3 * i + k] / (double)nv;
+        double *vn = calloc(3 * nv, sizeof *vn); /* sum of the file's face normals at each vertex */
+        size_t outward = 0;
+        for (size_t t = 0; t < nt; t++) {
+            const double *c3 = conn + 2 * nb + 3 * t;
+            const double *a = x + 3 * (size_t)c3[0], *b = x + 3 * (size_t)c3[1], *c = x + 3 * (size_t)c3[2];
+            double u[3], w[3], n[3], g[3];
+            for (int k = 0; k < 3; k++) u[k] = b[k] - a[k], w[k] = c[k] - a[k], g[k] = (a[k] + b[k] + c[k]) / 3 - centre[k];
+            n[0] = u[1] * w[2] - u[2] * w[1];
+            n[1] = u[2] * w[0] - u[0] * w[2];
+            n[2] = u[0] * w[1] - u[1] * w[0];
+            outward += n[0] * g[0] + n[1] * g[1] + n[2] * g[2] > 0;
+            for (int j = 0; j < 3; j++)
+                for (int k = 0; k < 3; k++) vn[3 * (size_t)c3[j] + k] += n[k];
+        }
+        CHECK_MSG(outward == nt, "%zu of %zu triangles wound outward", outward, nt);
+        size_t agree = 0;
+        for (size_t i = 0; i < nv; i++)
+            agree += vn[3 * i] * normal[3 * i] + vn[3 * i + 1] * normal[3 * i + 1] + vn[3 * i + 2] * normal[3 * i + 2] > 0;
+        CHECK_MSG(agree == nv, "generated normals agree with `normal` at %zu of %zu vertices", agree, nv);
+        free(vn);
+    }
+    free(conn);
+    free(normal);
+    free(x);
+
+    /* FieldData */
+    xmlChar *t = field_text(doc, "TimeValue"), *sw = field_text(doc, "sweeps"), *it = field_text(doc, "iteration");
+    CHECK(t && strtod((const char *)t, NULL) == 123456.0);
+    CHECK(sw && strtol((const char *)sw, NULL, 10) == 123456);
+    CHECK(it && strtol((const char *)it, NULL, 10) == 7);
+    xmlFree(t);
+    xmlFree(sw);
+    xmlFree(it);
+    xmlChar *names = field_text(doc, "species_names");
+    CHECK(names != NULL);
+    if (names) {
+        /* byte values, each name ended by a 0 */
+        char got[TS_MAX_SPECIES][64];
+        int ns = 0;
+        size_t len = 0;
+        char *s = (char *)names, *end;
+        for (long c; ns < TS_MAX_SPECIES && (c = strtol(s, &end, 10), end != s); s = end) {
+            if (c == 0) got[ns++][len] = '\0', len = 0;
+            else if (len < 63) got[ns][len++] = (char)c;
+        }
+        CHECK(ns == v.p.nspecies);
+        for (int k = 0; k < ns && k < v.p.nspecies; k++) CHECK(strcmp(got[k], v.p.species[k].name) == 0);
+        CHECK(ns == 2 && strcmp(got[0], "membrane") == 0 && strcmp(got[1], "cmc") == 0);
+        xmlFree(names);
+    }
+
+    /* cluster_id: -1 bare; the same id iff joined through bonds between CMC (union-find here);
+     * ids 0, 1, ... in the order of each cluster's lowest vertex */
+    size_t ncid = 0;
+    double *cid = decoded(doc, "cluster_id", "Int32", &ncid);
+    CHECK(cid && ncid == nv);
+    if (cid && ncid == nv) {
+        int32_t *up = malloc(sizeof *up * nv);
+        for (size_t i = 0; i < nv; i++) up[i] = (int32_t)i;
+        for (size_t b = 0; b < nb; b++) {
+            int32_t i = v.m.bond[b][0], j = v.m.bond[b][1];
+            if (v.species[i] && v.species[j]) up[uf_find(up, i)] = uf_find(up, j);
+        }
+        bool ok = true;
+        double next = 0;
+        for (size_t i = 0; i < nv; i++) {
+            if (!v.species[i]) {
+                ok &= cid[i] == -1;
+                continue;
+            }
+            if (cid[i] == next) next++;
+            ok &= cid[i] >= 0 && cid[i] < next;
+            for (size_t j = 0; j < i; j++)
+                if (v.species[j]) ok &= (uf_find(up, (int32_t)i) == uf_find(up, (int32_t)j)) == (cid[i] == cid[j]);
+        }
+        CHECK(ok);
+        CHECK_MSG(next >= 2 && next < 10, "%g clusters: the test needs several, some of more than one CMC", next);
+        free(up);
+    }
+    free(cid);
+    xmlFreeDoc(doc);
+    ts_vesicle_free(&v);
+}
+
+/* With adhesion, the Gaussian term and stretching on, their arrays are written; without any force,
+ * direct_force and force are not (nor Vectors="force"). ts_vtu_write (no sweep count) writes no time. */
+static void vtu_arrays_follow_tape(void)
+{
+    ts_params p;
+    ts_params_defaults(&p);
+    p.nshell = 3;
+    p.ncmc = 6;
+    p.seed = 77;
+    p.f = 0.0;
+    p.adhesion_on = true;
+    p.adhesion_model = TS_ADH_STEP;
+    p.z_adhesion = -100.0;
+    p.adhesion_strength = 2.5;
+    p.curvature_model = 2;
+    p.stretch_on = true;
+    ts_rng *rng = ts_rng_create(p.seed);
+    ts_vesicle v;
+    CHECK(rng && ts_vesicle_create(&v, &p, rng) == 0);
+    ts_rng_destroy(rng);
+    const char *path = tmp_path("a.vtu");
+    CHECK(ts_vtu_write(path, &v, NULL, 77, 0, stderr) == 0);
+    xmlDocPtr doc = xmlReadFile(path, NULL, XML_PARSE_NONET | XML_PARSE_HUGE);
+    CHECK(doc != NULL);
+    if (!doc) return;
+    xmlNodePtr root = xmlDocGetRootElement(doc);
+    const size_t nv = (size_t)v.m.nv, nb = (size_t)v.m.nb, nt = (size_t)v.m.nt;
+    CHECK(array_equals(doc, "adhesion_strength", v.adw, 8 * nv));
+    CHECK(array_equals(doc, "adhesion_energy", v.eadh, 8 * nv));
+    CHECK(array_equals(doc, "second_curvature", v.gauss, 8 * nv));
+    CHECK(array_equals(doc, "second_bending_modulus", v.kappa2, 8 * nv));
+    double *d = malloc(sizeof *d * (nb + nt));
+    for (size_t c = 0; c < nb + nt; c++) d[c] = c < nb ? 0.0 : v.estretch[c - nb];
+    CHECK(array_equals(doc, "stretching_energy", d, 8 * (nb + nt)));
+    free(d);
+    CHECK(!find(root, "DataArray", "direct_force") && !find(root, "DataArray", "force"));
+    xmlNodePtr pd = find(root, "PointData", NULL);
+    xmlChar *vec = pd ? xmlGetProp(pd, (const xmlChar *)"Vectors") : NULL;
+    CHECK(pd && vec == NULL);
+    xmlFree(vec);
+    xmlChar *t = field_text(doc, "TimeValue"), *it = field_text(doc, "iteration");
+    CHECK(t == NULL && it != NULL);
+    xmlFree(t);
+    xmlFree(it);
+    xmlFreeDoc(doc);
     ts_vesicle_free(&v);
 }
 
@@ -509,6 +731,16 @@ static void pvd_lists_files(void)
     CHECK(k == 3);
     xmlFreeDoc(doc);
     CHECK(ts_pvd_write(path, files, steps, 0, stderr) == 0); /* empty collection */
+
+    /* frame times of a restart file of 61a84eb (snapshot numbers) become sweeps done: inititer 2,
+     * mcsweeps 50, snapshot k after (k + 3) * 50 sweeps; times already in sweeps are kept */
+    char f0[] = "timestep_000000.vtu", f1[] = "timestep_000001.vtu", f2[] = "timestep_000002.vtu",
+         f3[] = "other.vtu";
+    char *names[] = {f0, f1, f2, f3};
+    long times[] = {0, 1, 250, 3};
+    CHECK(ts_pvd_legacy_times(names, times, 4, 2, 50) == 2);
+    CHECK(times[0] == 150 && times[1] == 200 && times[2] == 250 && times[3] == 3);
+    CHECK(ts_pvd_legacy_times(names, times, 4, 2, 50) == 0);
 }
 
 static void field_vtu(void)
@@ -659,5 +891,5 @@ static void setup(void)
     CHECK(mkdtemp(tmpdir) != NULL);
 }
 
-TEST_MAIN("vtu", setup, vtu_decodes_to_state, tape_round_trip, byte_identical_and_nonfinite,
+TEST_MAIN("vtu", setup, vtu_decodes_to_state, vtu_paraview_view, vtu_arrays_follow_tape, tape_round_trip, byte_identical_and_nonfinite,
           unwritable_path, reader_rejects_corrupt, pvd_lists_files, field_vtu, statistics_csv, cleanup)
