@@ -24,6 +24,7 @@
 
 #define FIELD_VTU TS_TEST_DATA "/field-vtu/nshell4-cmc12.vtu"
 #define SMALL_VTU TS_TEST_DATA "/vtu/nshell2-field.vtu"
+#define OLD_VTU TS_TEST_DATA "/vtu/nshell3-ours-61a84eb.vtu"
 
 static char tmpdir[64];
 
@@ -475,8 +476,147 @@ static void test_optional_data(void)
     if (rc == TS_RESTORE_OK) {
         CHECK(memcmp(v.species, a.species, (size_t)a.m.nv) == 0);
         CHECK(v.p.nspecies == 2 && strcmp(v.p.species[1].name, a.p.species[1].name) == 0);
+        /* adhesion is off, so adhesion_strength was left out: the derived species' (the tape's) values */
+        CHECK(SAME(v.adw, a.adw, (size_t)a.m.nv) && v.adw[0] == p.adhesion_strength);
         ts_vesicle_free(&v);
     }
+    ts_vesicle_free(&a);
+}
+
+/* Centre of the vertices, and how many triangles t of m have (b - a) x (c - a) pointing away from it. */
+static int32_t count_outward(const ts_mesh *m, const int32_t (*tri)[3])
+{
+    double o[3] = {0, 0, 0};
+    for (int32_t i = 0; i < m->nv; i++)
+        for (int k = 0; k < 3; k++) o[k] += m->x[i][k] / m->nv;
+    int32_t n = 0;
+    for (int32_t t = 0; t < m->nt; t++) {
+        const double *a = m->x[tri[t][0]], *b = m->x[tri[t][1]], *c = m->x[tri[t][2]];
+        double u[3], w[3], g[3];
+        for (int k = 0; k < 3; k++) u[k] = b[k] - a[k], w[k] = c[k] - a[k], g[k] = (a[k] + b[k] + c[k]) / 3 - o[k];
+        double d = (u[1] * w[2] - u[2] * w[1]) * g[0] + (u[2] * w[0] - u[0] * w[2]) * g[1] + (u[0] * w[1] - u[1] * w[0]) * g[2];
+        n += d > 0;
+    }
+    return n;
+}
+
+/* The triangles of the Cells of a VTU (after the nb line cells), as read. */
+static int32_t (*file_triangles(const char *path, int32_t nb, int32_t nt))[3]
+{
+    double *c = NULL;
+    size_t n = 0;
+    int nc = 0;
+    if (ts_vtu_read_array(path, "connectivity", &c, &n, &nc, NULL) != 0 || n != 2 * (size_t)nb + 3 * (size_t)nt) {
+        free(c);
+        return NULL;
+    }
+    int32_t (*tri)[3] = malloc(sizeof *tri * (size_t)nt);
+    for (int32_t t = 0; tri && t < nt; t++)
+        for (int k = 0; k < 3; k++) tri[t][k] = (int32_t)c[2 * (size_t)nb + 3 * (size_t)t + (size_t)k];
+    free(c);
+    return tri;
+}
+
+/* The three kinds of file and their winding: our older snapshots (61a84eb: inward triangles, no
+ * winding attribute; tests/data/vtu/nshell3-ours-61a84eb.vtu, written by that version's program),
+ * ours now (outward triangles, winding="outward"), and the field's (inward, test_field_file). All
+ * restore to the inward mesh of reference-model.md §2.2 without a note; an older file written again
+ * by us restores to the same state. */
+static void test_windings(void)
+{
+    ts_params p;
+    ts_params_defaults(&p);
+    p.nshell = 3;
+    p.dmax = 1.7;
+    p.kappa = 28.5;
+    p.ncmc = 8;
+    p.c0 = 0.5;
+    p.w = 1.0;
+    p.f = 1.0;
+    p.adhesion_strength = 1.0; /* the tape's: ad_w is not written with adhesion off */
+    p.seed = 7;
+    ts_vesicle o, n;
+    char msg[4096];
+    int rc = restore_msg(OLD_VTU, &p, &o, NULL, msg, sizeof msg);
+    CHECK_MSG(rc == TS_RESTORE_OK && msg[0] == '\0', "rc %d: %s", rc, msg);
+    if (rc != TS_RESTORE_OK) return;
+    int32_t (*ft)[3] = file_triangles(OLD_VTU, o.m.nb, o.m.nt);
+    CHECK(ft != NULL);
+    if (ft) {
+        CHECK(count_outward(&o.m, (const int32_t (*)[3])ft) == 0); /* the old file is wound inward */
+        CHECK(SAME(o.m.tri, ft, (size_t)o.m.nt));                    /* and kept as it is */
+        free(ft);
+    }
+    CHECK(count_outward(&o.m, (const int32_t (*)[3])o.m.tri) == 0);
+    CHECK(o.p.species_count[1] == 8);
+
+    const char *path = tmp_path("ours.vtu");
+    CHECK(ts_vtu_write_at(path, &o, NULL, p.seed, 1, 40, NULL) == TS_VTU_OK);
+    ft = file_triangles(path, o.m.nb, o.m.nt);
+    CHECK(ft != NULL);
+    if (ft) {
+        CHECK(count_outward(&o.m, (const int32_t (*)[3])ft) == o.m.nt); /* ours now: outward */
+        bool reversed = true;
+        for (int32_t t = 0; t < o.m.nt; t++)
+            reversed &= ft[t][0] == o.m.tri[t][0] && ft[t][1] == o.m.tri[t][2] && ft[t][2] == o.m.tri[t][1];
+        CHECK(reversed);
+        free(ft);
+    }
+    rc = restore_msg(path, &p, &n, NULL, msg, sizeof msg);
+    CHECK_MSG(rc == TS_RESTORE_OK && msg[0] == '\0', "rc %d: %s", rc, msg);
+    if (rc == TS_RESTORE_OK) {
+        compare_vesicles(&o, &n);
+        ts_vesicle_free(&n);
+    }
+
+    /* a winding attribute that is not "outward" or "inward" is refused; one that contradicts the
+     * triangles gives a note, and the triangles' own orientation is used */
+    CHECK(write_variant(tmp_path("variant.vtu"), path, "winding=\"outward\"", "winding=\"sideways\"", NULL) == 0);
+    rc = restore_msg(tmp_path("variant.vtu"), &p, &n, NULL, msg, sizeof msg);
+    CHECK_MSG(rc == TS_RESTORE_EREFUSED && strstr(msg, "winding"), "rc %d: %s", rc, msg);
+    if (rc == TS_RESTORE_OK) ts_vesicle_free(&n);
+    CHECK(write_variant(tmp_path("variant.vtu"), OLD_VTU, "<trisurf ", "<trisurf winding=\"outward\" ", NULL) == 0);
+    rc = restore_msg(tmp_path("variant.vtu"), &p, &n, NULL, msg, sizeof msg);
+    CHECK_MSG(rc == TS_RESTORE_OK && strstr(msg, "note") && strstr(msg, "inwards"), "rc %d: %s", rc, msg);
+    if (rc == TS_RESTORE_OK) {
+        compare_vesicles(&o, &n);
+        ts_vesicle_free(&n);
+    }
+    ts_vesicle_free(&o);
+}
+
+/* A tape without forces or adhesion: our file leaves out direct_force, force and adhesion_strength, and
+ * still restores losslessly (f = 0, ad_w and force directions as the tape gives them). */
+static void test_omitted_arrays(void)
+{
+    ts_params p;
+    field_params(&p);
+    p.f = 0.0;
+    p.seed = 11;
+    ts_rng *rng = ts_rng_create(p.seed);
+    ts_vesicle a, b;
+    CHECK(rng && ts_vesicle_create(&a, &p, rng) == 0);
+    for (int s = 0; s < 5; s++) ts_sweep(&a, rng);
+    CHECK(ts_center(&a) == 0);
+    ts_rng_destroy(rng);
+    const char *path = tmp_path("ours.vtu");
+    CHECK(ts_vtu_write(path, &a, NULL, p.seed, 2, NULL) == TS_VTU_OK);
+    char *text = slurp(path);
+    CHECK(text && !strstr(text, "Name=\"direct_force\"") && !strstr(text, "Name=\"force\"") &&
+          !strstr(text, "Name=\"adhesion_strength\""));
+    free(text);
+    char msg[4096];
+    int rc = restore_msg(path, &p, &b, NULL, msg, sizeof msg);
+    CHECK_MSG(rc == TS_RESTORE_OK && msg[0] == '\0', "rc %d: %s", rc, msg);
+    if (rc == TS_RESTORE_OK) {
+        compare_vesicles(&a, &b);
+        ts_vesicle_free(&b);
+    }
+    /* the field's files must keep their arrays: without winding="..." direct_force is required */
+    CHECK(write_variant(tmp_path("variant.vtu"), path, "winding=\"outward\" ", "", NULL) == 0);
+    rc = restore_msg(tmp_path("variant.vtu"), &p, &b, NULL, msg, sizeof msg);
+    CHECK_MSG(rc == TS_RESTORE_EREFUSED && strstr(msg, "direct_force"), "rc %d: %s", rc, msg);
+    if (rc == TS_RESTORE_OK) ts_vesicle_free(&b);
     ts_vesicle_free(&a);
 }
 
@@ -703,4 +843,4 @@ static void test_teardown(void) { teardown(); }
 
 TEST_MAIN("restore_vtu", test_setup, test_round_trip_ours, test_ours_other_nshell, test_field_file,
           test_small_field_file, test_optional_data, test_bad_field_files, test_bad_ours, test_from_triangles_only,
-          test_teardown)
+          test_windings, test_omitted_arrays, test_teardown)
