@@ -793,7 +793,8 @@ static bool parse_type(const char *t, value_kind *kind, size_t *size)
     } types[] = {{"Int8", KIND_INT, 1},    {"UInt8", KIND_UINT, 1},    {"Int16", KIND_INT, 2},
                  {"UInt16", KIND_UINT, 2}, {"Int32", KIND_INT, 4},     {"UInt32", KIND_UINT, 4},
                  {"Int64", KIND_INT, 8},   {"UInt64", KIND_UINT, 8},   {"Float32", KIND_FLOAT, 4},
-                 {"Float64", KIND_FLOAT, 8}};
+                 {"Float64", KIND_FLOAT, 8},
+                 {"String", KIND_UINT, 1}}; /* the bytes of the strings, each ended by a 0 */
     for (size_t i = 0; i < sizeof types / sizeof types[0]; i++) {
         if (strcmp(t, types[i].name) == 0) {
             *kind = types[i].kind;

@@ -40,7 +40,9 @@ int ts_vtu_write_at(const char *path, const ts_vesicle *v, const char *tape_text
  * the <Points> element, whatever it is called) from the VTU at path. On success *out is a malloc'ed
  * array of (*n) * (*ncomp) doubles, tuple by tuple: *n is the number of tuples, *ncomp the number of
  * components. Handles format="ascii" and format="binary" (UInt32 or UInt64 headers, with or without
- * vtkZLibDataCompressor, either byte order); not format="appended". Messages go to err if not NULL. */
+ * vtkZLibDataCompressor, either byte order); not format="appended". A String array (type="String",
+ * e.g. species_names) comes back as its bytes, each string followed by a 0, one byte per value.
+ * Messages go to err if not NULL. */
 int ts_vtu_read_array(const char *path, const char *name, double **out, size_t *n, int *ncomp,
                       FILE *err);
 

@@ -494,6 +494,16 @@ static void vtu_paraview_view(void)
         CHECK(ns == 2 && strcmp(got[0], "membrane") == 0 && strcmp(got[1], "cmc") == 0);
         xmlFree(names);
     }
+    /* the reader in src/io gives a String array's bytes */
+    double *bytes = NULL;
+    size_t nbytes = 0;
+    int ncomp = 0;
+    CHECK(ts_vtu_read_array(path, "species_names", &bytes, &nbytes, &ncomp, stderr) == 0);
+    const char want[] = "membrane\0cmc"; /* and the final 0 */
+    bool same = bytes && nbytes == sizeof want && ncomp == 1;
+    for (size_t q = 0; same && q < nbytes; q++) same = bytes[q] == (double)(unsigned char)want[q];
+    CHECK(same);
+    free(bytes);
 
     /* cluster_id: -1 bare; the same id iff joined through bonds between CMC (union-find here);
      * ids 0, 1, ... in the order of each cluster's lowest vertex */
