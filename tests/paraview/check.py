@@ -7,7 +7,8 @@ Run with ParaView's pvpython (under xvfb-run for the picture; .ci/paraview.sh do
 
 Checks, for RUNDIR/output.pvd:
   - the time values are the sweeps done, (inititer + 1 + k) * mcsweeps for snapshot k, and each
-    snapshot's FieldData TimeValue and sweeps equal its time; iteration is inititer + k;
+    snapshot's FieldData TimeValue and sweeps equal its time (a VTU opened alone has that time too);
+    iteration is inititer + k;
   - the species names are a String array in the FieldData;
   - the point arrays a user colours by are there (species, cluster_id, normal, ...), the named absent
     ones are not, and the file declares Scalars="species" and Normals="normal";
@@ -56,6 +57,12 @@ def main(argv):
     if times != expect:
         fail("time values %s, expected the sweeps done %s" % (times, expect))
     ok("time values are the sweeps done: %s" % times)
+    single = OpenDataFile(os.path.join(rundir, "timestep_000000.vtu"))
+    st = single.TimestepValues
+    st = list(st) if hasattr(st, "__len__") else [st]
+    if st != expect[:1]:
+        fail("timestep_000000.vtu opened alone has time %s, expected %s (FieldData TimeValue)" % (st, expect[:1]))
+    ok("a snapshot opened alone has its time: %s" % st)
 
     # normals: triangles only (the bonds are line cells), then ParaView's own normals from the winding
     tris = ExtractCellsByType(Input=reader)
