@@ -1,9 +1,13 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 """Open a short trisurf run in ParaView as a user would, and check what ParaView sees.
 
-Run with ParaView's pvpython (under xvfb-run for the picture; .ci/paraview.sh does both):
+Run with ParaView's pvpython (.ci/paraview.sh does both):
 
-    pvpython check.py RUNDIR PNG MCSWEEPS INITITER ITERATIONS [absent-array ...]
+    pvpython check.py RUNDIR MCSWEEPS INITITER ITERATIONS [absent-array ...]   (no X server needed)
+    xvfb-run -a pvpython check.py --picture RUNDIR PNG                          (rendering needs X)
+
+The picture is a separate run so that a failure of the X connection (which aborts pvpython now and
+then under xvfb-run on a loaded host) can be retried without repeating the data checks.
 
 Checks, for RUNDIR/output.pvd:
   - the time values are the sweeps done, (inititer + 1 + k) * mcsweeps for snapshot k, and each
@@ -14,8 +18,8 @@ Checks, for RUNDIR/output.pvd:
     ones are not, and the file declares Scalars="species" and Normals="normal";
   - ParaView's Generate Surface Normals, from the triangles' winding, agree with the file's `normal`
     (outward): dot product > 0 at >= 99 % of the points of every snapshot;
-  - a rendering of the last snapshot, coloured by the default array, is written to PNG and is not a
-    blank image.
+  - with --picture: a rendering of the last snapshot, coloured by the default array, is written to
+    PNG and is not a blank image.
 Prints one line per check; exits 1 at the first failure ("FAIL: ..."), 0 if all pass.
 """
 import os
@@ -43,11 +47,14 @@ def field(data, name):
 
 
 def main(argv):
-    if len(argv) < 6:
-        fail("usage: check.py RUNDIR PNG MCSWEEPS INITITER ITERATIONS [absent-array ...]")
-    rundir, png = argv[1], argv[2]
-    mcsweeps, inititer, iterations = int(argv[3]), int(argv[4]), int(argv[5])
-    absent = argv[6:]
+    if len(argv) == 4 and argv[1] == "--picture":
+        picture(argv[2], argv[3])
+        return
+    if len(argv) < 5:
+        fail("usage: check.py RUNDIR MCSWEEPS INITITER ITERATIONS [absent-array ...] | --picture RUNDIR PNG")
+    rundir = argv[1]
+    mcsweeps, inititer, iterations = int(argv[2]), int(argv[3]), int(argv[4])
+    absent = argv[5:]
     expect = [float((inititer + 1 + k) * mcsweeps) for k in range(iterations)]
 
     reader = OpenDataFile(os.path.join(rundir, "output.pvd"))
@@ -122,6 +129,13 @@ def main(argv):
         ok("time %g: arrays, FieldData (species %s), normals agree at %d of %d points"
            % (t, species, agree, n))
 
+
+
+def picture(rundir, png):
+    reader = OpenDataFile(os.path.join(rundir, "output.pvd"))
+    if reader is None:
+        fail("ParaView cannot open %s/output.pvd" % rundir)
+    times = list(reader.TimestepValues)
     view = GetActiveViewOrCreate("RenderView")
     view.ViewSize = [640, 480]
     view.ViewTime = times[-1]
