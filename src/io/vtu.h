@@ -23,8 +23,11 @@ enum {
 
 /* Write the snapshot of v to path, atomically (path.tmp, fflush, fsync, rename). tape_text (may be NULL)
  * is embedded XML-escaped in <tape>; seed and iteration go into <trisurf>. The file is a function of
- * (v, tape_text, seed, iteration) and the program version only: writing the same state twice gives the
- * same bytes. Non-finite reals are written as 0. Returns TS_VTU_OK, TS_VTU_EIO (message naming the file
+ * (v, tape_text, seed, iteration) and the program version only (and sweeps, for ts_vtu_write_at):
+ * writing the same state twice gives the same bytes. Besides the state's arrays, the file holds
+ * cluster_id (ts_clusters), the species names as FieldData, Scalars="species", Normals="normal", the
+ * triangles wound outward (<trisurf winding="outward">), and leaves out the arrays of terms the tape
+ * switches off (docs/output.md). Non-finite reals are written as 0. Returns TS_VTU_OK, TS_VTU_EIO (message naming the file
  * on err, if err is not NULL; no .tmp is left behind) or TS_VTU_ENOMEM. */
 int ts_vtu_write(const char *path, const ts_vesicle *v, const char *tape_text, uint64_t seed,
                  long iteration, FILE *err);
