@@ -23,17 +23,29 @@ enum {
 
 /* Write the snapshot of v to path, atomically (path.tmp, fflush, fsync, rename). tape_text (may be NULL)
  * is embedded XML-escaped in <tape>; seed and iteration go into <trisurf>. The file is a function of
- * (v, tape_text, seed, iteration) and the program version only: writing the same state twice gives the
- * same bytes. Non-finite reals are written as 0. Returns TS_VTU_OK, TS_VTU_EIO (message naming the file
+ * (v, tape_text, seed, iteration) and the program version only (and sweeps, for ts_vtu_write_at):
+ * writing the same state twice gives the same bytes. Besides the state's arrays, the file holds
+ * cluster_id (ts_clusters), the species names as FieldData, Scalars="species", Normals="normal", the
+ * triangles wound outward (<trisurf winding="outward">), and leaves out the arrays of terms the tape
+ * switches off (docs/output.md). Non-finite reals are written as 0. Returns TS_VTU_OK, TS_VTU_EIO (message naming the file
  * on err, if err is not NULL; no .tmp is left behind) or TS_VTU_ENOMEM. */
 int ts_vtu_write(const char *path, const ts_vesicle *v, const char *tape_text, uint64_t seed,
                  long iteration, FILE *err);
+
+/* The same, for a snapshot of a run that has done `sweeps` Monte Carlo sweeps in all (inititer
+ * iterations and earlier segments of a continued run included): its FieldData then holds TimeValue
+ * and sweeps = sweeps, which ParaView takes as the file's time. ts_vtu_write is this with sweeps = -1,
+ * "unknown": no TimeValue and no sweeps. */
+int ts_vtu_write_at(const char *path, const ts_vesicle *v, const char *tape_text, uint64_t seed,
+                    long iteration, long sweeps, FILE *err);
 
 /* Read the DataArray called name (first in document order; the name "Points" also finds the array of
  * the <Points> element, whatever it is called) from the VTU at path. On success *out is a malloc'ed
  * array of (*n) * (*ncomp) doubles, tuple by tuple: *n is the number of tuples, *ncomp the number of
  * components. Handles format="ascii" and format="binary" (UInt32 or UInt64 headers, with or without
- * vtkZLibDataCompressor, either byte order); not format="appended". Messages go to err if not NULL. */
+ * vtkZLibDataCompressor, either byte order); not format="appended". A String array (type="String",
+ * e.g. species_names) comes back as its bytes, each string followed by a 0, one byte per value.
+ * Messages go to err if not NULL. */
 int ts_vtu_read_array(const char *path, const char *name, double **out, size_t *n, int *ncomp,
                       FILE *err);
 
