@@ -275,7 +275,8 @@ ts_status ts_sim_write_vtu(ts_sim *sim, const char *path)
     if (st != TS_OK) return st;
     ts_api_msg msg;
     ts_api_msg_begin(&msg);
-    int rc = ts_vtu_write(path, &sim->v, sim->meta.tape_text, sim->meta.seed, sim->meta.next_iteration, msg.fp);
+    int rc = ts_vtu_write_at(path, &sim->v, sim->meta.tape_text, sim->meta.seed, sim->meta.next_iteration,
+                             (long)sim->meta.sweeps_done, msg.fp);
     char *text = ts_api_msg_end(&msg);
     if (rc == TS_VTU_OK) {
         free(text);

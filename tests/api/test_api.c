@@ -463,7 +463,19 @@ static void copies_match_the_vtu(void)
                   {TS_FIELD_NORMAL_Z, "normal", 2}};
     for (size_t k = 0; k < sizeof fields / sizeof fields[0]; k++) {
         CHECK(ts_sim_copy_vertex_field(s, fields[k].field, f, nv) == TS_OK);
-        double *a = vtu_array(vtu, fields[k].name, &n, &nc);
+        double *a = NULL;
+        if (fields[k].field == TS_FIELD_ADHESION_ENERGY || fields[k].field == TS_FIELD_FORCE) {
+            /* the writer leaves out the arrays of terms the tape switches off (docs/output.md): then the
+             * copy must be all zeros */
+            if (ts_vtu_read_array(vtu, fields[k].name, &a, &n, &nc, NULL) != TS_VTU_OK) {
+                int zero = 1;
+                for (size_t i = 0; i < nv; i++) zero &= f[i] == 0.0;
+                CHECK_MSG(zero, "field %s absent from the VTU but not zero", fields[k].name);
+                continue;
+            }
+        } else {
+            a = vtu_array(vtu, fields[k].name, &n, &nc);
+        }
         int ok = a && n == nv;
         for (size_t i = 0; ok && i < nv; i++) ok &= a[i * (size_t)nc + (size_t)fields[k].comp] == f[i];
         CHECK_MSG(ok, "field %s", fields[k].name);
