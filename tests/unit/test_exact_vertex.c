@@ -12,7 +12,8 @@
  *     shift-to-shift error of the quadrature;
  *   - the distribution of the coordinate u = (x - x0) . n0 along the initial normal: chi-square over
  *     bins with at least 25 expected counts, p > 1e-4 (samples thinned to one per T moves; the lag-1
- *     autocorrelation of the thinned series is printed and must be below 0.1).
+ *     autocorrelation of the thinned series is printed and must be below 0.1, else the chi-square
+ *     would count correlated samples as independent).
  * Cases: bending (bare vertex, kappa 3), bending with spontaneous curvature (a CMC vertex, c0 0.8),
  * adhesion (the bottom apex over a step potential: floor at z0, well -ad_w within dz).
  *
@@ -22,7 +23,7 @@
  * an independent simulation of the documented rule (own proposal by angles, own energy and normal,
  * own Metropolis): two-sample chi-square of u, z-tests of <E> and <u>.
  *
- * Sample sizes: 10^5 thinned samples per case (T = 20 moves), so the wrong temperature
+ * Sample sizes: 10^5 thinned samples per case (T = 40 moves, 100 for the adhesion case; stepsize 0.5), so the wrong temperature
  * (exp(-0.75 dE)) and a 10 % error of kappa change the u distribution by tens of standard errors. */
 #include <gsl/gsl_cdf.h>
 #include <math.h>
@@ -37,7 +38,6 @@
 #include "vesicle.h"
 
 #define NBINS 48
-#define THIN 40
 #define NSAMPLES 100000
 
 typedef struct frame {
@@ -182,19 +182,19 @@ static int ubin(const quad *Q, double u)
 }
 
 /* The real kernel on vertex i, the rest frozen. */
-static void run_kernel(ts_vesicle *v, int32_t i, const frame *f, uint64_t seed, chain *ch)
+static void run_kernel(ts_vesicle *v, int32_t i, const frame *f, uint64_t seed, int thin, chain *ch)
 {
     ts_rng *rng = ts_rng_create(seed);
     xm_ctx c = {v, i, {0, 0, 0}};
     for (int k = 0; k < 2000; k++) ts_move_vertex(v, i, rng, NULL);
     long acc = 0;
     for (long s = 0; s < ch->n; s++) {
-        for (int k = 0; k < THIN; k++) acc += ts_move_vertex(v, i, rng, NULL) == TS_MOVE_ACCEPTED;
+        for (int k = 0; k < thin; k++) acc += ts_move_vertex(v, i, rng, NULL) == TS_MOVE_ACCEPTED;
         memcpy(c.xm, v->m.x[i], sizeof c.xm);
         ch->E[s] = xm_local_energy(&c);
         ch->u[s] = frame_u(f, c.xm);
     }
-    ch->accept = (double)acc / (ch->n * THIN);
+    ch->accept = (double)acc / (ch->n * thin);
     ts_rng_destroy(rng);
 }
 
@@ -202,7 +202,8 @@ static void run_kernel(ts_vesicle *v, int32_t i, const frame *f, uint64_t seed, 
  * radius h U, direction from two angles, the hard constraints, dE = E(y) - E(x) - f n(y) . (y - x)
  * with n(y) the outward normal at the trial position, Metropolis exp(-dE). The core's generator is
  * used only as a source of uniforms. */
-static void run_independent(const ts_vesicle *v, int32_t i, const frame *f, double fa, uint64_t seed, chain *ch)
+static void run_independent(const ts_vesicle *v, int32_t i, const frame *f, double fa, uint64_t seed, int thin,
+                            chain *ch)
 {
     ts_rng *rng = ts_rng_create(seed);
     xm_ctx c = {v, i, {0, 0, 0}};
@@ -212,8 +213,8 @@ static void run_independent(const ts_vesicle *v, int32_t i, const frame *f, doub
     ex = xm_local_energy(&c);
     const double h = v->p.stepsize;
     long acc = 0, step = 0;
-    for (long s = -2000 / THIN; s < ch->n; s++) {
-        for (int k = 0; k < THIN; k++, step++) {
+    for (long s = -2000 / thin; s < ch->n; s++) {
+        for (int k = 0; k < thin; k++, step++) {
             const double r = h * ts_rng_uniform(rng);
             const double ct = 2 * ts_rng_uniform(rng) - 1, st = sqrt(1 - ct * ct);
             const double ph = 6.283185307179586 * ts_rng_uniform(rng);
@@ -233,7 +234,7 @@ static void run_independent(const ts_vesicle *v, int32_t i, const frame *f, doub
         ch->E[s] = ex;
         ch->u[s] = frame_u(f, x);
     }
-    ch->accept = (double)acc / (ch->n * THIN);
+    ch->accept = (double)acc / (ch->n * thin);
     ts_rng_destroy(rng);
 }
 
@@ -254,6 +255,7 @@ static void chain_free(chain *ch)
 typedef struct xcase {
     const char *name;
     double kappa, c0, f, stepsize;
+    int thin;          /* moves per sample */
     bool cmc_vertex;   /* the moved vertex is a CMC (species 1) */
     bool adhesion;     /* step adhesion under the bottom apex, which is the moved vertex */
 } xcase;
@@ -312,7 +314,7 @@ static void check_against_quadrature(const xcase *xc)
     quadrature(&v, i, &f, &Q);
     chain ch;
     chain_alloc(&ch);
-    run_kernel(&v, i, &f, 1000 + (uint64_t)xc->kappa, &ch);
+    run_kernel(&v, i, &f, 1000 + (uint64_t)xc->kappa, xc->thin, &ch);
     double Em, Ese, um, use;
     mean_batch_se(ch.E, ch.n, &Em, &Ese);
     mean_batch_se(ch.u, ch.n, &um, &use);
@@ -351,26 +353,26 @@ static void check_against_quadrature(const xcase *xc)
 
 static void bending(void)
 {
-    const xcase c = {"bending, kappa 3", 3.0, 0.0, 0.0, 0.5, false, false};
+    const xcase c = {"bending, kappa 3", 3.0, 0.0, 0.0, 0.5, 40, false, false};
     check_against_quadrature(&c);
 }
 
 static void bending_c0(void)
 {
-    const xcase c = {"bending, CMC c0 0.8, kappa 3", 3.0, 0.8, 0.0, 0.5, true, false};
+    const xcase c = {"bending, CMC c0 0.8, kappa 3", 3.0, 0.8, 0.0, 0.5, 40, true, false};
     check_against_quadrature(&c);
 }
 
 static void adhesion(void)
 {
-    const xcase c = {"adhesion step, ad_w 1.5, kappa 3", 3.0, 0.0, 0.0, 0.5, false, true};
+    const xcase c = {"adhesion step, ad_w 1.5, kappa 3", 3.0, 0.0, 0.0, 0.5, 100, false, true};
     check_against_quadrature(&c);
 }
 
 /* Active CMC vertex (f = 2, force model 0) against an independent simulation of the rule. */
 static void active_rule(void)
 {
-    const xcase xc = {"active, f 2, kappa 3", 3.0, 0.0, 2.0, 0.5, true, false};
+    const xcase xc = {"active, f 2, kappa 3", 3.0, 0.0, 2.0, 0.5, 40, true, false};
     ts_vesicle v;
     const int32_t i = setup(&xc, &v);
     frame f;
@@ -378,8 +380,8 @@ static void active_rule(void)
     chain a, b;
     chain_alloc(&a);
     chain_alloc(&b);
-    run_independent(&v, i, &f, xc.f, 77, &b);
-    run_kernel(&v, i, &f, 78, &a);
+    run_independent(&v, i, &f, xc.f, 77, xc.thin, &b);
+    run_kernel(&v, i, &f, 78, xc.thin, &a);
     double Ea, Ease, Eb, Ebse, ua, uase, ub, ubse;
     mean_batch_se(a.E, a.n, &Ea, &Ease);
     mean_batch_se(b.E, b.n, &Eb, &Ebse);
