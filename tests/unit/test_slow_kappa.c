@@ -6,11 +6,17 @@
  *  - fit_exact: the Milner-Safran fit returns kappa and b from exact mode powers;
  *  - synthetic_ensemble: surfaces drawn from the Milner-Safran distribution (kappa 20, sigmabar 0 and
  *    10, modes up to the mesh resolution so aliasing is included) give kappa back within 5 %;
- *  - kappa_recovery: a passive vesicle, kappa = 20, nshell 10, from the bipyramid; the fit over
- *    2 <= l <= 7 must give 0.5 < kappa_fit / kappa < 1.0. The cotangent scheme's effective modulus
- *    at this mesh size is about 0.7 kappa (docs/validation.md, measured with validation/run.sh), so
- *    the window is centred there, not on 1: the test catches a broken estimator, sampler or energy,
- *    not the discretisation's known softening.
+ *  - kappa_recovery: a passive vesicle, kappa = 20, nshell 10, from the bipyramid, 40 000 + 200 000
+ *    sweeps, against an independent anchor: the field's simulator measured the same way (40 000 +
+ *    600 000 sweeps, nshell 10, kappa 20, Milner-Safran over 2 <= l <= 7) gives kappa_fit / kappa =
+ *    0.780 +- 0.017 and per mode kappa_l / kappa = 0.82, 0.79, 0.76 at l = 5, 6, 7 (sigmabar = 0 in
+ *    kappa_l). The softening is the model's, shared by both programs (docs/accuracy.md). Tolerances
+ *    from the seed scatter of this protocol (six seeds, docs/accuracy.md): one run's kappa_fit / kappa
+ *    scatters by sd 0.037 and kappa_l / kappa by 0.011, 0.003, 0.004, so the test requires
+ *    |kappa_fit / kappa - 0.780| < 4 sqrt(0.037^2 + 0.017^2) = 0.163 and |kappa_l / kappa - anchor_l|
+ *    < 0.04 (4 times the l = 5 scatter, with the anchor's rounding). The wrong temperature
+ *    (exp(-0.75 dE)) gives about 0.56 and per mode 0.6; a 10 % error of kappa in the energy moves
+ *    kappa_l / kappa by about 0.08.
  * The linking of this test to validation/'s helpers is set up in validation/CMakeLists.txt. */
 #include <math.h>
 #include <stdio.h>
@@ -143,8 +149,18 @@ static void kappa_recovery(void)
     double err = sqrt(fmax(0, (s2 - s1 * s1 / nblocks) / (nblocks - 1)) / nblocks);
     fprintf(stderr, "  kappa 20, nshell 10, %ld sweeps: kappa_fit / kappa = %.3f +- %.3f, sigmabar %.2f\n", sweeps,
             k / kappa, err / kappa, b / k);
-    CHECK_MSG(k / kappa > 0.5 && k / kappa < 1.0, "kappa_fit / kappa = %.3f", k / kappa);
-    CHECK(err / kappa < 0.15);
+    /* the anchor (the field's simulator, same protocol with 600 000 sweeps) and this protocol's seed
+     * scatter (docs/accuracy.md) */
+    const double anchor = 0.780, anchor_err = 0.017, seed_sd = 0.037;
+    const double tol = 4 * sqrt(anchor_err * anchor_err + seed_sd * seed_sd);
+    CHECK_MSG(fabs(k / kappa - anchor) < tol, "kappa_fit / kappa = %.3f, anchor %.3f +- %.3f (tolerance %.3f)", k / kappa,
+              anchor, anchor_err, tol);
+    static const double anchor_l[8] = {0, 0, 0, 0, 0, 0.82, 0.79, 0.76};
+    for (int l = 5; l <= 7; l++) {
+        const double kl = 1.0 / (mean[l] * (l - 1) * (l + 2) * l * (l + 1)) / kappa;
+        fprintf(stderr, "  per mode: kappa_%d / kappa = %.3f, anchor %.2f\n", l, kl, anchor_l[l]);
+        CHECK_MSG(fabs(kl - anchor_l[l]) < 0.04, "kappa_%d / kappa = %.3f, anchor %.2f", l, kl, anchor_l[l]);
+    }
     free(P);
     ts_vesicle_free(&v);
     ts_rng_destroy(rng);
