@@ -11,10 +11,10 @@
  *    600 000 sweeps, nshell 10, kappa 20, Milner-Safran over 2 <= l <= 7) gives kappa_fit / kappa =
  *    0.780 +- 0.017 and per mode kappa_l / kappa = 0.82, 0.79, 0.76 at l = 5, 6, 7 (sigmabar = 0 in
  *    kappa_l). The softening is the model's, shared by both programs (docs/accuracy.md). Tolerances
- *    from the seed scatter of this protocol (six seeds, docs/accuracy.md): one run's kappa_fit / kappa
- *    scatters by sd 0.037 and kappa_l / kappa by 0.011, 0.003, 0.004, so the test requires
- *    |kappa_fit / kappa - 0.780| < 4 sqrt(0.037^2 + 0.017^2) = 0.163 and |kappa_l / kappa - anchor_l|
- *    < 0.04 (4 times the l = 5 scatter, with the anchor's rounding). The wrong temperature
+ *    from the seed scatter of this protocol (docs/accuracy.md): one run's kappa_fit / kappa scatters
+ *    by sd 0.037 (seeds 11-15) and kappa_l / kappa by 0.013, 0.005, 0.004 (seeds 1, 11-15), so the
+ *    test requires |kappa_fit / kappa - 0.780| < 4 sqrt(0.037^2 + 0.017^2) = 0.163 and
+ *    |kappa_l / kappa - anchor_l| < 0.04 (3 times the l = 5 scatter, plus the anchor's rounding). The wrong temperature
  *    (exp(-0.75 dE)) gives about 0.56 and per mode 0.6; a 10 % error of kappa in the energy moves
  *    kappa_l / kappa by about 0.08.
  * The linking of this test to validation/'s helpers is set up in validation/CMakeLists.txt. */
