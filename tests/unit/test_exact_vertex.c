@@ -12,8 +12,9 @@
  *     shift-to-shift error of the quadrature;
  *   - the distribution of the coordinate u = (x - x0) . n0 along the initial normal: chi-square over
  *     bins with at least 25 expected counts, p > 1e-4 (samples thinned to one per T moves; the lag-1
- *     autocorrelation of the thinned series is printed and must be below 0.1, else the chi-square
- *     would count correlated samples as independent).
+ *     autocorrelation r of the thinned series must be below 0.1, and the chi-square is divided by
+ *     (1 + r)/(1 - r), the variance inflation of an AR(1) series, so that the remaining correlation
+ *     is not counted as a misfit).
  * Cases: bending (bare vertex, kappa 3), bending with spontaneous curvature (a CMC vertex, c0 0.8),
  * adhesion (the bottom apex over a step potential: floor at z0, well -ad_w within dz).
  *
@@ -38,7 +39,16 @@
 #include "vesicle.h"
 
 #define NBINS 48
+/* Under the sanitizers (CI's ASan/UBSan pass, about 15x slower) the sample sizes are divided by 10
+ * and the quadrature budget by 4: that pass checks memory and undefined behaviour; the statistical
+ * power is the optimised build's. */
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_UNDEFINED__)
+#define NSAMPLES 10000
+#define QUAD_POINTS 1e5
+#else
 #define NSAMPLES 100000
+#define QUAD_POINTS 4e5
+#endif
 
 typedef struct frame {
     double x0[3], n0[3], t1[3], t2[3];
@@ -83,7 +93,7 @@ static void quadrature(const ts_vesicle *v, int32_t i, const frame *f, quad *Q)
 {
     xm_ctx c = {v, i, {0, 0, 0}};
     /* coarse scan: the box where the weight is above e^-30 of its largest value */
-    const double hc = 0.04, L = 1.8;
+    const double hc = 0.05, L = 1.8;
     const int nc = (int)(2 * L / hc);
     double lo[3] = {1e9, 1e9, 1e9}, hi[3] = {-1e9, -1e9, -1e9}, emin = 1e300;
     for (int pass = 0; pass < 2; pass++)
@@ -106,7 +116,7 @@ static void quadrature(const ts_vesicle *v, int32_t i, const frame *f, quad *Q)
      * midpoint rule over its own planes), the lateral spacing from the budget */
     const int nu = 8 * NBINS;
     const double hu = (hi[2] - lo[2]) / nu;
-    const double hl = sqrt((hi[0] - lo[0]) * (hi[1] - lo[1]) / (4e5 / nu));
+    const double hl = sqrt((hi[0] - lo[0]) * (hi[1] - lo[1]) / (QUAD_POINTS / nu));
     enum { NSHIFT = 6 };
     double Es[NSHIFT], us[NSHIFT], Ps[NSHIFT][NBINS];
     ts_rng *r = ts_rng_create(977);
@@ -332,17 +342,20 @@ static void check_against_quadrature(const xcase *xc)
             expct = var = obs = 0;
         }
     }
+    /* the residual correlation of the thinned samples inflates the variance of the counts by about
+     * (1 + r1)/(1 - r1) (an AR(1) series): the chi-square is divided by it */
+    const double r1 = lag1(ch.u, ch.n), infl = r1 > 0 ? (1 + r1) / (1 - r1) : 1.0;
+    chi2 /= infl;
     const double pval = gsl_cdf_chisq_Q(chi2, dof);
     const double zE = (Em - Q.E) / sqrt(Ese * Ese + Q.E_se * Q.E_se);
     const double zu = (um - Q.u) / sqrt(use * use + Q.u_se * Q.u_se);
-    const double r1 = lag1(ch.u, ch.n);
     fprintf(stderr,
             "  %s: vertex %d (valence %d), acceptance %.3f, %ld quadrature points\n"
             "    <E> chain %.4f +- %.4f, quadrature %.4f +- %.4f (z = %.2f)\n"
             "    <u> chain %.5f +- %.5f, quadrature %.5f +- %.5f (z = %.2f); lag-1 autocorrelation %.3f\n"
-            "    u distribution: chi2 = %.1f for %d dof, p = %.3g\n",
+            "    u distribution: chi2 = %.1f for %d dof (divided by %.3f for the lag-1 correlation), p = %.3g\n",
             xc->name, i, v.m.nn[i], ch.accept, Q.points, Em, Ese, Q.E, Q.E_se, zE, um, use, Q.u, Q.u_se, zu, r1,
-            chi2, dof, pval);
+            chi2, dof, infl, pval);
     CHECK_MSG(fabs(zE) < 4, "%s: <E> z = %.2f", xc->name, zE);
     CHECK_MSG(fabs(zu) < 4, "%s: <u> z = %.2f", xc->name, zu);
     CHECK_MSG(pval > 1e-4, "%s: chi2 %.1f / %d dof, p = %.3g", xc->name, chi2, dof, pval);
@@ -404,6 +417,8 @@ static void active_rule(void)
             sa = sb = 0;
         }
     }
+    const double ra = lag1(a.u, a.n), rb = lag1(b.u, b.n), rr = fmax(ra, rb);
+    chi2 /= rr > 0 ? (1 + rr) / (1 - rr) : 1.0; /* as above */
     const double pval = gsl_cdf_chisq_Q(chi2, dof);
     const double zE = (Ea - Eb) / sqrt(Ease * Ease + Ebse * Ebse), zu = (ua - ub) / sqrt(uase * uase + ubse * ubse);
     fprintf(stderr,
@@ -411,8 +426,8 @@ static void active_rule(void)
             "    <E> kernel %.4f +- %.4f, independent %.4f +- %.4f (z = %.2f)\n"
             "    <u> kernel %.5f +- %.5f, independent %.5f +- %.5f (z = %.2f); lag-1 %.3f, %.3f\n"
             "    u distributions: two-sample chi2 = %.1f for %d dof, p = %.3g\n",
-            xc.name, i, a.accept, b.accept, Ea, Ease, Eb, Ebse, zE, ua, uase, ub, ubse, zu, lag1(a.u, a.n),
-            lag1(b.u, b.n), chi2, dof, pval);
+            xc.name, i, a.accept, b.accept, Ea, Ease, Eb, Ebse, zE, ua, uase, ub, ubse, zu, ra, rb, chi2, dof,
+            pval);
     CHECK_MSG(fabs(zE) < 4, "active: <E> z = %.2f", zE);
     CHECK_MSG(fabs(zu) < 4, "active: <u> z = %.2f", zu);
     CHECK_MSG(pval > 1e-4, "active: chi2 %.1f / %d dof, p = %.3g", chi2, dof, pval);
