@@ -66,20 +66,24 @@ def plot_energy_vs_cpu(sphere, kappa, colours, out):
     for s, col in colours.items():
         for mesh, (ls, mk) in MESH_STYLE.items():
             rows = sorted((r for r in sphere if r["scheme"] == s and r["mesh"] == mesh), key=lambda r: num(r, "nshell"))
-            pts = [(num(r, "cpu_s_per_sweep"), abs(num(r, "energy_err")), int(num(r, "nshell"))) for r in rows]
+            pts = [(num(r, "cpu_s_per_sweep"), abs(num(r, "energy_err")), int(num(r, "nshell")), num(r, "energy_err") > 0)
+                   for r in rows]
             pts = [p for p in pts if finite_pos(p[0]) and finite_pos(p[1])]
             if not pts:
                 continue
-            ax.plot([p[0] for p in pts], [p[1] for p in pts], ls=ls, marker=mk, color=col, ms=5,
-                    label=f"{s}, {mesh} mesh")
+            # the line joins |error|; the marker says the sign (filled: E above 8 pi kappa, open: below),
+            # so a curve dipping towards zero is seen as a change of sign, not as an accurate point
+            ax.plot([p[0] for p in pts], [p[1] for p in pts], ls=ls, color=col, label=f"{s}, {mesh} mesh")
+            for x, y, n, pos in pts:
+                ax.plot([x], [y], marker=mk, ms=5, color=col, mfc=col if pos else "white", ls="none")
             if mesh == "regular":
-                for x, y, n in pts:
+                for x, y, n, _ in pts:
                     ax.annotate(str(n), (x, y), textcoords="offset points", xytext=(4, 4), fontsize=7, color=col)
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("CPU time per sweep [s] (passive vesicle, kappa = 20)")
-    ax.set_ylabel("|E_bend / 8 pi kappa - 1| on a sphere")
-    ax.set_title("Sphere bending energy (labels: nshell)")
+    ax.set_ylabel("|E_bend / 8 pi kappa - 1| (filled: E > 8 pi kappa, open: <)")
+    ax.set_title("Sphere bending energy (labels: nshell; one timing per point)")
     ax.grid(True, which="both", alpha=0.3)
     if ax.lines:
         ax.legend(fontsize=8)
@@ -104,6 +108,13 @@ def plot_energy_vs_cpu(sphere, kappa, colours, out):
                             fontsize=7, color=col)
             drawn = True
     ax.axhline(1.0, color="k", lw=0.8)
+    # the independent anchor (docs/accuracy.md): the field's simulator, same protocol, nshell 10
+    ax.axhspan(0.780 - 0.017, 0.780 + 0.017, color="0.6", alpha=0.35, lw=0,
+               label="field's simulator, kappa = 20: 0.780 +- 0.017")
+    ax.axhspan(0.737 - 0.013, 0.737 + 0.013, color="0.8", alpha=0.5, lw=0,
+               label="field's simulator, kappa = 10: 0.737 +- 0.013")
+    ax.text(0.02, 0.03, "kappa_fit/kappa = 0.72-0.82: physics built on kappa\ncarries this 20-25 % softening "
+            "(the model's, not the code's)", transform=ax.transAxes, va="bottom", fontsize=8)
     ax.set_xscale("log")
     ax.set_xlabel("CPU time per sweep [s]")
     ax.set_ylabel("kappa_fit / kappa (Milner-Safran fit, block errors)")
@@ -222,6 +233,14 @@ def plot_failure_map(rows, colours, out):
             xs = [num(r, "value") for r in sel]
             axes[0][j].plot(xs, [num(r, "obtuse_frac") for r in sel], marker="o", color=col, label=s)
             axes[1][j].plot(xs, [abs(num(r, "energy_err")) for r in sel], marker="o", color=col, label=s)
+            # points whose starting mesh folded when projected onto the sphere (a diagnostic of the
+            # projection, not a failure of the scheme): marked apart
+            fold = [r for r in sel if num(r, "folded_projected") > 0]
+            if fold:
+                for i, key in ((0, "obtuse_frac"), (1, "energy_err")):
+                    axes[i][j].plot([num(r, "value") for r in fold], [abs(num(r, key)) for r in fold], ls="none",
+                                    marker="x", ms=11, mew=2, color="k",
+                                    label="projected mesh folded")
         axes[0][j].set_title(par)
         axes[0][j].set_ylabel("fraction of obtuse triangles")
         axes[0][j].set_ylim(bottom=0)
@@ -231,7 +250,9 @@ def plot_failure_map(rows, colours, out):
         for i in range(2):
             axes[i][j].grid(True, alpha=0.3)
             if axes[i][j].lines:
-                axes[i][j].legend(fontsize=7)
+                h, lab = axes[i][j].get_legend_handles_labels()
+                uniq = dict(zip(lab, h))
+                axes[i][j].legend(list(uniq.values()), list(uniq.keys()), fontsize=7)
     fig.tight_layout()
     fig.savefig(out, dpi=110)
     plt.close(fig)
