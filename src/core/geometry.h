@@ -69,6 +69,7 @@ static inline bool ts_geom_needs_angles(const ts_vesicle *v)
  * build turns off GCC's ABI note, -Wno-psabi). */
 typedef double ts_v4d __attribute__((vector_size(32)));
 typedef int64_t ts_v4i __attribute__((vector_size(32)));
+typedef uint64_t ts_v4u __attribute__((vector_size(32)));
 
 /* TS_SHUF(a, b, i, j, k, l): lanes i, j, k, l of the concatenation (a, b) (0-3 from a, 4-7 from b). */
 #if defined(__clang__)
@@ -101,15 +102,18 @@ TS_INLINE ts_v4d ts_v4d_dot4(ts_v4d p, ts_v4d q, ts_v4d r, ts_v4d s)
 /* x * 2^40 rounded to the nearest integer, per lane (|x| < 2^11), and back (|q| < 2^51). Adding 1.5 *
  * 2^52 to a double below 2^51 in magnitude leaves the integer in the low mantissa bits (the addition
  * rounds to nearest even), so the conversion is an addition and an integer subtraction of the bits,
- * and the way back the reverse; both are exact on integers. */
+ * and the way back the reverse; both are exact on integers. The subtraction is done on unsigned lanes:
+ * for a lane out of range (a near-degenerate triangle, NaN, whose result the caller's range test
+ * discards) it wraps instead of overflowing a signed integer (undefined behaviour); in range the bits
+ * are the same. */
 TS_INLINE ts_v4i ts_fix4(ts_v4d x)
 {
-    return (ts_v4i)(x * TS_FIX_SCALE + TS_FIX_MAGIC) - TS_FIX_MAGIC_BITS;
+    return (ts_v4i)((ts_v4u)(x * TS_FIX_SCALE + TS_FIX_MAGIC) - (uint64_t)TS_FIX_MAGIC_BITS);
 }
 
 TS_INLINE ts_v4d ts_unfix4v(ts_v4i b)
 {
-    return ((ts_v4d)(b + TS_FIX_MAGIC_BITS) - TS_FIX_MAGIC) * (1.0 / TS_FIX_SCALE);
+    return ((ts_v4d)((ts_v4u)b + (uint64_t)TS_FIX_MAGIC_BITS) - TS_FIX_MAGIC) * (1.0 / TS_FIX_SCALE);
 }
 
 TS_INLINE ts_v4d ts_unfix4(const int64_t q[4])
