@@ -3,6 +3,7 @@
 #include "cli.h"
 
 #include <getopt.h>
+#include <stdlib.h>
 #include <string.h>
 
 void ts_cli_usage(FILE *out)
@@ -36,8 +37,120 @@ void ts_cli_usage(FILE *out)
           out);
 }
 
+/* A second -c adds its items to the first (items of the same key: the last wins, as within one -c). */
+static int append_overrides(ts_cli *c, const char *more)
+{
+    size_t a = c->overrides_buf ? strlen(c->overrides_buf) : 0, b = strlen(more);
+    char *s = realloc(c->overrides_buf, a + b + 2);
+    if (!s) return -1;
+    if (a) s[a++] = ',';
+    memcpy(s + a, more, b + 1);
+    c->overrides_buf = s;
+    c->overrides = s;
+    return 0;
+}
+
+void ts_cli_free(ts_cli *c)
+{
+    free(c->overrides_buf);
+    c->overrides_buf = NULL;
+    c->overrides = NULL;
+}
+
+/* Names of the files trisurf and `trisurf analyze` write in DIR besides the PVD and the restart file,
+ * each also with ".tmp" (atomic writes). */
+static const char *const fixed_outputs[][2] = {
+    {"statistics.csv", "the statistics"}, {".lock", "the lock of the folder"}, {"ulm2.csv", "the shape-mode spectrum"},
+    {"analysis.csv", "trisurf analyze"}, {"clusters.csv", "trisurf analyze"}, {"summary.csv", "trisurf analyze"},
+    {"summary.json", "trisurf analyze"}, {NULL, NULL}};
+
+static int has_suffix(const char *s, size_t n, const char *suf)
+{
+    size_t k = strlen(suf);
+    return n >= k && memcmp(s + n - k, suf, k) == 0;
+}
+
+/* What a name written in DIR is reserved for, or NULL: a snapshot (timestep_*.vtu), a folder
+ * previous-N, or one of fixed_outputs (each also with ".tmp"). */
+static const char *reserved_as(const char *name)
+{
+    size_t n = strlen(name);
+    if (strncmp(name, "timestep_", 9) == 0 && (has_suffix(name, n, ".vtu") || has_suffix(name, n, ".vtu.tmp")))
+        return "the snapshots timestep_*.vtu";
+    if (strncmp(name, "previous-", 9) == 0) return "the folders previous-N of --force-from-tape";
+    for (int i = 0; fixed_outputs[i][0]; i++) {
+        size_t k = strlen(fixed_outputs[i][0]);
+        if (strncmp(name, fixed_outputs[i][0], k) == 0 && (name[k] == 0 || strcmp(name + k, ".tmp") == 0))
+            return fixed_outputs[i][1];
+    }
+    return NULL;
+}
+
+int ts_cli_writes(const ts_cli *c, const char *name)
+{
+    size_t n = strlen(c->pvd), d = strlen(c->dump);
+    if (strncmp(name, c->pvd, n) == 0 && (name[n] == 0 || strcmp(name + n, ".tmp") == 0)) return 1;
+    if (strncmp(name, c->dump, d) == 0 &&
+        (name[d] == 0 || strcmp(name + d, ".tmp") == 0 || strcmp(name + d, ".prev") == 0))
+        return 1;
+    const char *r = reserved_as(name);
+    return r && strncmp(name, "previous-", 9) != 0;
+}
+
+/* Every name the run writes in DIR must differ from every other: -o (and -o.tmp), -f (and -f.tmp,
+ * -f.prev) and the fixed outputs. */
+static int check_output_names(const ts_cli *c, FILE *err)
+{
+    const struct { const char *opt, *name; } given[2] = {{"-o", c->pvd}, {"-f", c->dump}};
+    for (int i = 0; i < 2; i++) {
+        const char *nm = given[i].name;
+        if (!*nm) {
+            fprintf(err, "trisurf: error: %s needs a file name, got an empty one\n", given[i].opt);
+            return TS_EXIT_INPUT;
+        }
+        if (strchr(nm, '/') || strcmp(nm, ".") == 0 || strcmp(nm, "..") == 0) {
+            fprintf(err, "trisurf: error: %s takes a file name inside DIR, not a path ('%s')\n", given[i].opt, nm);
+            return TS_EXIT_INPUT;
+        }
+        if (strlen(nm) > 200) {
+            fprintf(err, "trisurf: error: %s name is longer than 200 characters\n", given[i].opt);
+            return TS_EXIT_INPUT;
+        }
+    }
+    /* the names each option makes */
+    char names[2][3][256];
+    int count[2] = {2, 3};
+    for (int i = 0; i < 2; i++) {
+        snprintf(names[i][0], sizeof names[i][0], "%s", given[i].name);
+        snprintf(names[i][1], sizeof names[i][1], "%s.tmp", given[i].name);
+        snprintf(names[i][2], sizeof names[i][2], "%s.prev", given[i].name);
+    }
+    for (int i = 0; i < 2; i++) {
+        for (int k = 0; k < count[i]; k++) {
+            const char *r = reserved_as(names[i][k]);
+            if (r) {
+                fprintf(err,
+                        "trisurf: error: %s '%s' would write '%s', a name trisurf uses for %s; choose another name\n",
+                        given[i].opt, given[i].name, names[i][k], r);
+                return TS_EXIT_INPUT;
+            }
+        }
+    }
+    for (int k = 0; k < count[0]; k++)
+        for (int j = 0; j < count[1]; j++)
+            if (strcmp(names[0][k], names[1][j]) == 0) {
+                fprintf(err,
+                        "trisurf: error: -o '%s' and -f '%s' would both write '%s'; the PVD collection and the "
+                        "restart file need different names\n",
+                        c->pvd, c->dump, names[0][k]);
+                return TS_EXIT_INPUT;
+            }
+    return 0;
+}
+
 int ts_cli_parse(int argc, char **argv, ts_cli *c, FILE *err)
 {
+    ts_cli_free(c);
     memset(c, 0, sizeof *c);
     c->tape = "tape";
     c->dir = ".";
@@ -65,7 +178,12 @@ int ts_cli_parse(int argc, char **argv, ts_cli *c, FILE *err)
         case 'd': c->dir = optarg; break;
         case 'o': c->pvd = optarg; break;
         case 'f': c->dump = optarg; break;
-        case 'c': c->overrides = optarg; break;
+        case 'c':
+            if (append_overrides(c, optarg) != 0) {
+                fputs("trisurf: error: out of memory\n", err);
+                return TS_EXIT_INTERNAL;
+            }
+            break;
         case 'r': c->restore_vtk = optarg; break;
         case OPT_FORCE: c->force_from_tape = true; break;
         case 'v': c->version = true; break;
@@ -85,9 +203,17 @@ int ts_cli_parse(int argc, char **argv, ts_cli *c, FILE *err)
         fputs("Try 'trisurf --help'.\n", err);
         return TS_EXIT_INPUT;
     }
-    if (strchr(c->pvd, '/') || strchr(c->dump, '/')) {
-        fputs("trisurf: error: -o and -f take a file name inside DIR, not a path\n", err);
+    if (!*c->dir) {
+        fputs("trisurf: error: -d needs a folder name, got an empty one (use -d . for the working directory)\n", err);
         return TS_EXIT_INPUT;
     }
-    return 0;
+    if (!*c->tape) {
+        fputs("trisurf: error: --tape needs a file name, got an empty one\n", err);
+        return TS_EXIT_INPUT;
+    }
+    if (c->restore_vtk && !*c->restore_vtk) {
+        fputs("trisurf: error: --restore-from-vtk needs a file name, got an empty one\n", err);
+        return TS_EXIT_INPUT;
+    }
+    return check_output_names(c, err);
 }

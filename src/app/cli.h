@@ -22,14 +22,25 @@ typedef struct ts_cli {
     const char *dir;         /* -d DIR (default ".") */
     const char *pvd;         /* -o NAME (default "output.pvd", inside DIR) */
     const char *dump;        /* -f NAME (default "dump.bin", inside DIR) */
-    const char *overrides;   /* -c "k=v,k=v" */
+    const char *overrides;   /* -c "k=v,k=v"; several -c are joined with ',' (NULL: none) */
+    char *overrides_buf;     /* owns the joined -c text */
     const char *restore_vtk; /* --restore-from-vtk FILE */
     bool force_from_tape;
     bool help, version;
 } ts_cli;
 
-/* Parse argv. Returns 0, or TS_EXIT_INPUT after printing a message to err. */
+/* Parse argv. *c must be zeroed before the first call. Checks that every output name in DIR differs
+ * from every other (-o, -f, their .tmp/.prev files, statistics.csv, timestep_*.vtu, the lock...).
+ * Returns 0, or TS_EXIT_INPUT after printing a message to err. ts_cli_free releases the -c text. */
 int ts_cli_parse(int argc, char **argv, ts_cli *c, FILE *err);
+void ts_cli_free(ts_cli *c);
+
+/* Is name (a file in DIR) one the run or `trisurf analyze` writes: the PVD, the restart file, their
+ * .tmp and .prev, statistics.csv, timestep_*.vtu, the lock...? */
+int ts_cli_writes(const ts_cli *c, const char *name);
+
+/* Inputs larger than these are refused before they are read (docs/cli.md). */
+#define TS_TAPE_MAX_BYTES (1L << 20)
 void ts_cli_usage(FILE *out);
 
 #endif

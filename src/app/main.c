@@ -6,6 +6,7 @@
 #include <signal.h>
 #include <errno.h>
 #include <gsl/gsl_errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -57,6 +58,10 @@ static char *join(const char *dir, const char *name)
 /* mkdir -p */
 static int make_dir(const char *path)
 {
+    if (!*path) {
+        errno = ENOENT;
+        return -1;
+    }
     char *p = strdup(path);
     if (!p) return -1;
     for (char *s = p + 1; *s; s++) {
@@ -83,6 +88,7 @@ static int is_output_name(const char *name, const ts_cli *c)
      * first restart file was complete (the next write replaces it) */
     size_t d = strlen(c->dump);
     if (strncmp(name, c->dump, d) == 0 && (name[d] == '\0' || strcmp(name + d, ".prev") == 0)) return 1;
+    if (strcmp(name, "ulm2.csv") == 0) return 1;
     return strncmp(name, "timestep_", 9) == 0 && n > 4 && strcmp(name + n - 4, ".vtu") == 0;
 }
 
@@ -117,22 +123,45 @@ static int has_outputs(const ts_cli *c)
     return found;
 }
 
-/* Move the outputs of an earlier run into DIR/previous-N (first unused N). */
+/* Move the outputs of an earlier run into DIR/previous-N, N one above the largest N already there (so
+ * the folders keep the order of the runs); refused, with nothing moved, if N would exceed
+ * TS_MAX_PREVIOUS. */
+#define TS_MAX_PREVIOUS 999999
 static int move_outputs_aside(const ts_cli *c, FILE *err)
 {
     char sub[64];
-    char *target = NULL;
-    for (int n = 1; n < 100000; n++) {
-        snprintf(sub, sizeof sub, "previous-%d", n);
+    long largest = 0;
+    DIR *scan = opendir(c->dir);
+    if (!scan) {
+        fprintf(err, "trisurf: error: cannot read folder %s: %s\n", c->dir, strerror(errno));
+        return TS_EXIT_IO;
+    }
+    struct dirent *se;
+    while ((se = readdir(scan))) {
+        if (strncmp(se->d_name, "previous-", 9) != 0) continue;
+        const char *digits = se->d_name + 9;
+        char *end;
+        errno = 0;
+        long n = strtol(digits, &end, 10);
+        if (end == digits || *end || *digits == '-' || *digits == '+') continue;
+        if (errno == ERANGE || n > TS_MAX_PREVIOUS) n = TS_MAX_PREVIOUS;
+        if (n > largest) largest = n;
+    }
+    closedir(scan);
+    if (largest >= TS_MAX_PREVIOUS) {
+        fprintf(err,
+                "trisurf: error: cannot move the earlier outputs aside: %s/previous-%d exists, the last "
+                "number allowed; move or remove previous-N folders first (nothing was moved)\n",
+                c->dir, TS_MAX_PREVIOUS);
+        return TS_EXIT_STATE;
+    }
+    snprintf(sub, sizeof sub, "previous-%ld", largest + 1);
+    char *target = join(c->dir, sub);
+    if (!target) return TS_EXIT_INTERNAL;
+    if (mkdir(target, 0755) != 0) {
+        fprintf(err, "trisurf: error: cannot create %s: %s (nothing was moved)\n", target, strerror(errno));
         free(target);
-        target = join(c->dir, sub);
-        if (!target) return TS_EXIT_INTERNAL;
-        if (mkdir(target, 0755) == 0) break;
-        if (errno != EEXIST) {
-            fprintf(err, "trisurf: error: cannot create %s: %s\n", target, strerror(errno));
-            free(target);
-            return TS_EXIT_IO;
-        }
+        return errno == EEXIST ? TS_EXIT_STATE : TS_EXIT_IO;
     }
     DIR *d = opendir(c->dir);
     if (!d) {
@@ -265,6 +294,76 @@ static int apply_tape(ts_vesicle *v, const ts_params *old_tape, const ts_params 
     return 1;
 }
 
+/* Is the tape one of the files the run writes in DIR? (It would be overwritten or truncated.) */
+static int check_tape_not_output(const ts_cli *cli, const char *tape_path)
+{
+    struct stat ts;
+    if (stat(tape_path, &ts) != 0 || !S_ISREG(ts.st_mode)) return 0;
+    DIR *d = opendir(cli->dir);
+    if (!d) return 0;
+    struct dirent *e;
+    int rc = 0;
+    while (!rc && (e = readdir(d))) {
+        if (!ts_cli_writes(cli, e->d_name)) continue;
+        char *path = join(cli->dir, e->d_name);
+        struct stat st;
+        if (path && stat(path, &st) == 0 && st.st_dev == ts.st_dev && st.st_ino == ts.st_ino) {
+            fprintf(stderr, "trisurf: error: the tape %s is %s, a file the run writes; copy the tape elsewhere "
+                            "or choose other output names\n", tape_path, path);
+            rc = TS_EXIT_INPUT;
+        }
+        free(path);
+    }
+    closedir(d);
+    return rc;
+}
+
+/* The state a run starts or continues from must make sense: every energy term finite, no vertex
+ * through the substrate (a fresh vesicle: the substrate is given by the tape), bending moduli not
+ * negative and properties within TS_PARAM_MAX (a restored snapshot). */
+static int check_state(const ts_vesicle *v, const char *what_file, const char *what, bool fresh)
+{
+    for (int32_t i = 0; i < v->m.nv; i++) {
+        const ts_vrec *r = &v->vr[i];
+        if (!(r->kappa >= 0) || r->kappa > TS_PARAM_MAX) {
+            fprintf(stderr, "%s: error: %s has a bending modulus %g at vertex %d (allowed: 0 <= kappa <= %g)\n",
+                    what_file, what, r->kappa, (int)i, TS_PARAM_MAX);
+            return TS_EXIT_STATE;
+        }
+        const double props[5] = {r->c0, v->w[i], v->f[i], v->kappa2[i], v->adw[i]};
+        static const char *const names[5] = {"c0", "w", "F", "kappa2", "adhesion strength"};
+        for (int k = 0; k < 5; k++)
+            if (!isfinite(props[k]) || fabs(props[k]) > TS_PARAM_MAX) {
+                fprintf(stderr, "%s: error: %s has %s = %g at vertex %d (allowed: |x| <= %g)\n", what_file, what,
+                        names[k], props[k], (int)i, TS_PARAM_MAX);
+                return TS_EXIT_STATE;
+            }
+    }
+    if (fresh && v->p.adhesion_on) {
+        for (int32_t i = 0; i < v->m.nv; i++)
+            if (ts_energy_below_floor(v, v->m.x[i])) {
+                fprintf(stderr,
+                        "%s: error: the substrate (type_of_adhesion_model = %d, z_adhesion = %g) is above or "
+                        "through %s: vertex %d at z = %.6g is below it; move the substrate below the vesicle\n",
+                        what_file, v->p.adhesion_model, v->p.z_adhesion, what, (int)i, v->m.x[i][2]);
+                return TS_EXIT_INPUT;
+            }
+    }
+    ts_energy e;
+    ts_energy_sum(v, &e);
+    const double terms[5] = {e.bending, e.binding, e.adhesion, e.pressure, e.stretching};
+    static const char *const tnames[5] = {"bending", "binding", "adhesion", "pressure", "stretching"};
+    for (int k = 0; k < 5; k++)
+        if (!isfinite(terms[k])) {
+            fprintf(stderr,
+                    "%s: error: the %s energy of %s is not finite (%g): a parameter is too large for the "
+                    "energy to be computed; nothing was run\n",
+                    what_file, tnames[k], what, terms[k]);
+            return fresh ? TS_EXIT_INPUT : TS_EXIT_STATE;
+        }
+    return 0;
+}
+
 static int run(const ts_cli *cli, ts_tape *tape)
 {
     ts_params *p = &tape->p;
@@ -292,15 +391,48 @@ static int run(const ts_cli *cli, ts_tape *tape)
         goto out;
     }
 
-    if (!cli->force_from_tape && !cli->restore_vtk && file_exists(dump_path)) {
-        /* continue the run of this folder */
-        int rc = ts_restart_read(dump_path, &v, rng, &meta, stderr);
+    status = check_tape_not_output(cli, tape->path);
+    if (status) goto out;
+    char *prev_path = join(cli->dir, cli->dump);
+    if (prev_path) {
+        char *pp = realloc(prev_path, strlen(prev_path) + 6);
+        if (pp) strcat(pp, ".prev");
+        prev_path = pp;
+    }
+    if (!prev_path) {
+        status = TS_EXIT_INTERNAL;
+        goto out;
+    }
+    const bool have_dump = file_exists(dump_path), have_prev = file_exists(prev_path);
+    if (!cli->force_from_tape && (have_dump || have_prev)) {
+        /* continue the run of this folder (also when the command names a snapshot: a requeued
+         * --restore-from-vtk job continues what its first start began) */
+        if (cli->restore_vtk)
+            fprintf(stderr,
+                    "trisurf: note: %s holds the restart file of a run: continuing it; --restore-from-vtk %s is "
+                    "used only to start a run (add --force-from-tape to start again from it)\n",
+                    cli->dir, cli->restore_vtk);
+        int rc = TS_RESTART_EIO;
+        if (have_dump) rc = ts_restart_read(dump_path, &v, rng, &meta, stderr);
+        else fprintf(stderr, "trisurf: note: %s is missing\n", dump_path);
+        if (rc != TS_RESTART_OK && rc != TS_RESTART_ENOMEM && have_prev) {
+            int rc2 = ts_restart_read(prev_path, &v, rng, &meta, stderr);
+            if (rc2 == TS_RESTART_OK) {
+                fprintf(stderr,
+                        "trisurf: note: continuing from the previous restart file %s (iteration %ld, sweep %ld); "
+                        "the iterations after it are run again\n",
+                        prev_path, meta.next_iteration, meta.next_sweep);
+                rc = TS_RESTART_OK;
+            }
+        }
         if (rc != 0) {
             fprintf(stderr, "trisurf: error: cannot continue the run in %s; use --force-from-tape to start afresh "
                             "(the old outputs are moved to %s/previous-N/)\n", cli->dir, cli->dir);
             status = rc == TS_RESTART_EIO ? TS_EXIT_IO : rc == TS_RESTART_ENOMEM ? TS_EXIT_INTERNAL : TS_EXIT_STATE;
+            free(prev_path);
             goto out;
         }
+        free(prev_path);
         have_vesicle = true;
         /* compare the tape the run was started with (stored in the restart file) with this one */
         ts_tape old_tape;
@@ -333,24 +465,22 @@ static int run(const ts_cli *cli, ts_tape *tape)
             status = TS_EXIT_OK;
             goto out;
         }
+        if ((status = check_state(&v, tape->path, "the continued state", false)) != 0) goto out;
         if (ts_resume_trim_statistics(stats_path, meta.next_iteration, stderr) != 0) {
             status = TS_EXIT_IO;
             goto out;
         }
         continuing = true;
     } else {
-        if (has_outputs(cli)) {
-            if (!cli->force_from_tape && !cli->restore_vtk) {
-                fprintf(stderr,
-                        "trisurf: error: %s holds outputs of a run (%s, statistics.csv or timestep_*.vtu) but no "
-                        "restart file %s;\n  use --force-from-tape to start afresh (the old outputs are moved to "
-                        "%s/previous-N/)\n",
-                        cli->dir, cli->pvd, cli->dump, cli->dir);
-                status = TS_EXIT_STATE;
-                goto out;
-            }
-            status = move_outputs_aside(cli, stderr);
-            if (status) goto out;
+        free(prev_path);
+        if (!cli->force_from_tape && !cli->restore_vtk && has_outputs(cli)) {
+            fprintf(stderr,
+                    "trisurf: error: %s holds outputs of a run (%s, statistics.csv or timestep_*.vtu) but no "
+                    "restart file %s;\n  use --force-from-tape to start afresh (the old outputs are moved to "
+                    "%s/previous-N/)\n",
+                    cli->dir, cli->pvd, cli->dump, cli->dir);
+            status = TS_EXIT_STATE;
+            goto out;
         }
         if (p->seed == 0) p->seed = clock_seed();
         ts_rng_destroy(rng);
@@ -360,6 +490,7 @@ static int run(const ts_cli *cli, ts_tape *tape)
             goto out;
         }
         int rc;
+        /* the state first, the old outputs aside after: a snapshot of DIR itself can be restored */
         if (cli->restore_vtk) {
             long vit = -1;
             rc = ts_restore_vtu(cli->restore_vtk, p, &v, &vit, stderr);
@@ -383,7 +514,12 @@ static int run(const ts_cli *cli, ts_tape *tape)
             goto out;
         }
         if (!cli->restore_vtk || v.V0 <= 0) ts_vesicle_set_targets(&v);
+        if ((status = check_state(&v, cli->restore_vtk ? cli->restore_vtk : tape->path,
+                                  cli->restore_vtk ? "the restored state" : "the starting vesicle",
+                                  !cli->restore_vtk)) != 0)
+            goto out;
         note_far_substrate(&v, tape->path, stderr);
+        if (has_outputs(cli) && (status = move_outputs_aside(cli, stderr)) != 0) goto out;
         meta.seed = p->seed;
         meta.inititer = p->inititer;
         meta.next_iteration = 0;
@@ -541,25 +677,168 @@ out:
     return status;
 }
 
+/* An input named on the command line must be a file (or a pipe), not a folder or a device, and not
+ * larger than limit bytes. 0 if it may be read (a missing file: the reader says so), else the exit code
+ * after a message. */
+static int check_input(const char *path, const char *what, long limit)
+{
+    struct stat st;
+    if (stat(path, &st) != 0) return 0;
+    if (S_ISDIR(st.st_mode)) {
+        fprintf(stderr, "%s: error: the %s is a folder, not a file\n", path, what);
+        return TS_EXIT_INPUT;
+    }
+    if (!S_ISREG(st.st_mode) && !S_ISFIFO(st.st_mode)) {
+        fprintf(stderr, "%s: error: the %s is not a regular file or a pipe (a device or a socket?); refused\n", path,
+                what);
+        return TS_EXIT_INPUT;
+    }
+    if (S_ISREG(st.st_mode) && st.st_size > limit) {
+        fprintf(stderr, "%s: error: the %s is %lld bytes, more than the limit of %ld bytes; refused\n", path, what,
+                (long long)st.st_size, limit);
+        return TS_EXIT_INPUT;
+    }
+    return 0;
+}
+
+/* The tape into memory, read once (a pipe works), at most TS_TAPE_MAX_BYTES. 0, or an exit code after a
+ * message. */
+static int read_tape_text(const char *path, char **out)
+{
+    *out = NULL;
+    int rc = check_input(path, "tape", TS_TAPE_MAX_BYTES);
+    if (rc) return rc;
+    FILE *fp = fopen(path, "rb");
+    if (!fp) {
+        fprintf(stderr, "%s: error: cannot open tape: %s\n", path, strerror(errno));
+        return TS_EXIT_IO;
+    }
+    size_t cap = 65536, len = 0;
+    char *buf = malloc(cap + 1);
+    while (buf) {
+        size_t got = fread(buf + len, 1, cap - len, fp);
+        len += got;
+        if (got == 0 || len > (size_t)TS_TAPE_MAX_BYTES) break;
+        if (len == cap) {
+            char *nb = realloc(buf, 2 * cap + 1);
+            if (!nb) {
+                free(buf);
+                buf = NULL;
+                break;
+            }
+            buf = nb;
+            cap *= 2;
+        }
+    }
+    const int bad = ferror(fp), e = errno;
+    fclose(fp);
+    if (!buf) {
+        fputs("trisurf: error: out of memory\n", stderr);
+        return TS_EXIT_INTERNAL;
+    }
+    if (bad) {
+        fprintf(stderr, "%s: error: cannot read tape: %s\n", path, strerror(e));
+        free(buf);
+        return TS_EXIT_IO;
+    }
+    if (len > (size_t)TS_TAPE_MAX_BYTES) {
+        fprintf(stderr, "%s: error: the tape is more than the limit of %ld bytes; refused\n", path,
+                TS_TAPE_MAX_BYTES);
+        free(buf);
+        return TS_EXIT_INPUT;
+    }
+    buf[len] = 0;
+    if (strlen(buf) != len) {
+        int line = 1;
+        for (const char *c = buf; *c; c++) line += *c == '\n';
+        fprintf(stderr, "%s:%d: error: the tape contains a NUL byte (not a text file?)\n", path, line);
+        free(buf);
+        return TS_EXIT_INPUT;
+    }
+    *out = buf;
+    return 0;
+}
+
+/* Does the tape text hold anything but blanks and comments (#, // and C comments, libconfuse's)? */
+static int tape_has_content(const char *s)
+{
+    while (*s) {
+        if (*s == ' ' || *s == '\t' || *s == '\n' || *s == '\r') s++;
+        else if (*s == '#' || (s[0] == '/' && s[1] == '/')) s += strcspn(s, "\n");
+        else if (s[0] == '/' && s[1] == '*') {
+            const char *e = strstr(s + 2, "*/");
+            s = e ? e + 2 : s + strlen(s);
+        } else
+            return 1;
+    }
+    return 0;
+}
+
+/* Load the tape with its diagnostics collected first and printed once each: a -c override of a key
+ * the tape sets on two lines replaces both, and its error would otherwise be printed twice. Then the
+ * checks of issue 19: an empty tape is refused, and the global physical values must be usable. */
+static int load_tape(const ts_cli *cli, ts_tape *tape)
+{
+    memset(tape, 0, sizeof *tape);
+    char *text = NULL;
+    int rc = read_tape_text(cli->tape, &text);
+    if (rc) return rc;
+    if (!tape_has_content(text) && !(cli->overrides && *cli->overrides)) {
+        fprintf(stderr,
+                "%s: error: the tape is empty or holds only comments; trisurf does not start a run of the "
+                "defaults (nshell = 10, 20000000 sweeps: docs/tape.md) without a key set; write the keys "
+                "to use, e.g. a copy of tapes/default.tape\n",
+                cli->tape);
+        free(text);
+        return TS_EXIT_INPUT;
+    }
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *mem = open_memstream(&buf, &len);
+    rc = ts_tape_load_text(cli->tape, text, cli->overrides, tape, mem ? mem : stderr);
+    free(text);
+    if (mem) {
+        fclose(mem);
+        const char *prev = NULL;
+        size_t prev_len = 0;
+        for (char *line = buf; line && *line;) {
+            char *eol = strchr(line, '\n');
+            size_t n = eol ? (size_t)(eol - line + 1) : strlen(line);
+            if (!prev || n != prev_len || memcmp(prev, line, n) != 0) fwrite(line, 1, n, stderr);
+            prev = line;
+            prev_len = n;
+            line += n;
+        }
+        free(buf);
+    }
+    if (rc) return rc == TS_TAPE_IO_ERROR ? TS_EXIT_IO : TS_EXIT_INPUT;
+    const char *bad = ts_params_check_globals(&tape->p);
+    if (bad) {
+        fprintf(stderr, "%s: error: %s is not usable: not finite, beyond +-%g (energies overflow), or outside "
+                        "its range in docs/tape.md\n", cli->tape, bad, TS_PARAM_MAX);
+        ts_tape_clear(tape);
+        return TS_EXIT_INPUT;
+    }
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     gsl_set_error_handler_off();
     ts_cli cli;
+    memset(&cli, 0, sizeof cli);
     int rc = ts_cli_parse(argc, argv, &cli, stderr);
-    if (rc) return rc;
-    if (cli.help) {
-        ts_cli_usage(stdout);
-        return TS_EXIT_OK;
-    }
-    if (cli.version) {
-        printf("trisurf %s (%s)\nmove kernels: %s\n", TS_VERSION, TS_GIT_REVISION, ts_target_kernels());
-        return TS_EXIT_OK;
+    if (rc || cli.help || cli.version) {
+        if (!rc && cli.help) ts_cli_usage(stdout);
+        else if (!rc) printf("trisurf %s (%s)\nmove kernels: %s\n", TS_VERSION, TS_GIT_REVISION, ts_target_kernels());
+        ts_cli_free(&cli);
+        return rc;
     }
     ts_tape tape;
-    rc = ts_tape_load(cli.tape, cli.overrides, &tape, stderr);
-    if (rc == 1) return TS_EXIT_IO;
-    if (rc != 0) return TS_EXIT_INPUT;
-    rc = run(&cli, &tape);
+    rc = load_tape(&cli, &tape);
+    if (rc == 0 && cli.restore_vtk) rc = check_input(cli.restore_vtk, "snapshot", TS_VTU_MAX_BYTES);
+    if (rc == 0) rc = run(&cli, &tape);
     ts_tape_clear(&tape);
+    ts_cli_free(&cli);
     return rc;
 }

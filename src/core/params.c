@@ -109,12 +109,54 @@ const char *ts_params_check_species(const ts_params *p_in, int *species)
             !isfinite(sp->kappa2) || !isfinite(sp->adhesion) || !isfinite(sp->vicsek_strength) ||
             isnan(sp->vicsek_radius))
             return "non-finite species parameter";
+        if (fabs(sp->c0) > TS_PARAM_MAX) return "c0 beyond +-" TS_PARAM_MAX_TEXT " (the bending energy overflows)";
+        if (fabs(sp->w) > TS_PARAM_MAX) return "w beyond +-" TS_PARAM_MAX_TEXT " (the binding energy overflows)";
+        if (fabs(sp->f) > TS_PARAM_MAX) return "F beyond +-" TS_PARAM_MAX_TEXT " (the active work overflows)";
+        if (fabs(sp->kappa) > TS_PARAM_MAX || fabs(sp->kappa2) > TS_PARAM_MAX)
+            return "xk0 or xk2 beyond +-" TS_PARAM_MAX_TEXT " (the bending energy overflows)";
+        if (sp->kappa < 0) return "negative bending modulus xk0";
+        if (fabs(sp->adhesion) > TS_PARAM_MAX)
+            return "adhesion_strength beyond +-" TS_PARAM_MAX_TEXT " (the adhesion energy overflows)";
+        if (fabs(sp->vicsek_strength) > TS_PARAM_MAX) return "vicsek_strength beyond +-" TS_PARAM_MAX_TEXT;
         if (s > 0 && p->species_count[s] < 0) return "negative species count";
-        if (p->bond_model == TS_BOND_TABLE)
-            for (int t = 0; t < p->nspecies; t++)
+        if (p->bond_model == TS_BOND_TABLE) {
+            for (int t = 0; t < p->nspecies; t++) {
                 if (!isfinite(p->bind_table[s][t]) || p->bind_table[s][t] != p->bind_table[t][s])
                     return "binding table not finite and symmetric";
+                if (fabs(p->bind_table[s][t]) > TS_PARAM_MAX)
+                    return "binding strength beyond +-" TS_PARAM_MAX_TEXT " (the binding energy overflows)";
+            }
+        }
     }
     if (species) *species = -1;
+    return NULL;
+}
+
+const char *ts_params_check_globals(const ts_params *p)
+{
+    const struct {
+        const char *key;
+        double x;
+    } reals[] = {{"xk0", p->kappa},
+                 {"xk2", p->kappa2},
+                 {"c0", p->c0},
+                 {"w", p->w},
+                 {"F", p->f},
+                 {"pressure", p->pressure},
+                 {"xkA0", p->xkA0},
+                 {"adhesion_strength", p->adhesion_strength},
+                 {"adhesion_cutoff", p->adhesion_cutoff},
+                 {"adhesion_radius", p->adhesion_radius},
+                 {"z_adhesion", p->z_adhesion},
+                 {"vicsek_strength", p->vicsek_strength},
+                 {"vicsek_radius", p->vicsek_radius},
+                 {"dmax", p->dmax},
+                 {"stepsize", p->stepsize}};
+    for (size_t k = 0; k < sizeof reals / sizeof reals[0]; k++)
+        if (!isfinite(reals[k].x) || fabs(reals[k].x) > TS_PARAM_MAX) return reals[k].key;
+    if (p->kappa < 0) return "xk0";
+    if (p->xkA0 < 0) return "xkA0";
+    if (!(p->dmax > 1.0 && p->dmax <= 10.0)) return "dmax";
+    if (!(p->stepsize > 0.0 && p->stepsize <= 1.0)) return "stepsize";
     return NULL;
 }

@@ -161,10 +161,21 @@ void ts_params_bare_species(ts_params *p);
 void ts_params_legacy_species(ts_params *p);
 
 /* Check the species, force and binding parameters the core relies on (nspecies in [1, TS_MAX_SPECIES],
- * known force models, inhibitor rules and bond model, finite values, symmetric binding table). Returns
+ * known force models, inhibitor rules and bond model, finite values within +-TS_PARAM_MAX, bending
+ * moduli not negative, symmetric binding table). Returns
  * NULL if they are usable, else a static description of the first problem; *species (if not NULL) is
  * set to the offending species index, or -1 for a global parameter. A p with nspecies == 0 is checked
  * after ts_params_legacy_species on a copy. */
 const char *ts_params_check_species(const ts_params *p, int *species);
+
+/* Largest magnitude accepted for a physical parameter: beyond it, products of two parameters (an energy
+ * of κ and c0², a work of F and a displacement) overflow or swamp every other term (issue 19). */
+#define TS_PARAM_MAX 1e50
+#define TS_PARAM_MAX_TEXT "1e50"
+
+/* The global (non-species) physical parameters: each finite and within +-TS_PARAM_MAX, xk0 and xkA0
+ * not negative, 1 < dmax <= 10, 0 < stepsize <= 1. Returns NULL, or the tape key of the first value
+ * that fails. */
+const char *ts_params_check_globals(const ts_params *p);
 
 #endif

@@ -1098,6 +1098,10 @@ static int decode(const rd *r, const sect *S, ts_vesicle *v, ts_rng *rng, ts_res
         if (bad_species >= 0) return refuse(r, "section PARM: species %d: %s", bad_species, why);
         return refuse(r, "section PARM: %s", why);
     }
+    const char *bad_key = ts_params_check_globals(&p);
+    if (bad_key)
+        return refuse(r, "section PARM: %s is out of range (not finite, beyond +-%g, or outside the range of "
+                         "docs/tape.md)", bad_key, TS_PARAM_MAX);
 
     /* MESH: counts, then exact size, then allocation */
     const uint8_t *mp = S[S_MESH].p;
@@ -1181,6 +1185,13 @@ static int decode(const rd *r, const sect *S, ts_vesicle *v, ts_rng *rng, ts_res
         bool fin = isfinite(v->fdir[i][0]) && isfinite(v->fdir[i][1]) && isfinite(v->fdir[i][2]);
         for (int k = 0; k < 6; k++) fin = fin && isfinite(arrays[k][i * stride[k]]);
         if (!fin) return refuse(r, "section VPRP: vertex %zu has a non-finite property", i);
+        static const char *const pname[6] = {"c0", "w", "F", "bending modulus", "kappa2", "adhesion strength"};
+        for (int k = 0; k < 6; k++)
+            if (fabs(arrays[k][i * stride[k]]) > TS_PARAM_MAX)
+                return refuse(r, "section VPRP: vertex %zu has %s = %g, beyond +-%g", i, pname[k],
+                              arrays[k][i * stride[k]], TS_PARAM_MAX);
+        if (v->vr[i].kappa < 0)
+            return refuse(r, "section VPRP: vertex %zu has a negative bending modulus (%g)", i, v->vr[i].kappa);
     }
 
     /* VSTA */

@@ -934,37 +934,14 @@ static int restore(rctx *c, const ts_params *p, long *iteration_out)
     return rc;
 }
 
-/* Can the file be opened and read to its end? (Separates "cannot read", 1, from "not XML", 3.) */
-static int probe(const rctx *c)
-{
-    FILE *fp = fopen(c->path, "rb");
-    if (!fp) {
-        int e = errno;
-        if (c->err) fprintf(c->err, "%s: error: cannot open: %s\n", c->path, strerror(e));
-        return TS_RESTORE_EIO;
-    }
-    char buf[65536];
-    while (fread(buf, 1, sizeof buf, fp) == sizeof buf) {
-    }
-    int e = errno;
-    bool bad = ferror(fp) != 0;
-    fclose(fp);
-    if (bad) {
-        if (c->err) fprintf(c->err, "%s: error: cannot read: %s\n", c->path, strerror(e));
-        return TS_RESTORE_EIO;
-    }
-    return TS_RESTORE_OK;
-}
-
 int ts_restore_vtu(const char *path, const ts_params *p, ts_vesicle *v, long *iteration_out, FILE *err)
 {
     memset(v, 0, sizeof *v);
     if (iteration_out) *iteration_out = -1;
     rctx c = {.path = path, .err = err, .v = v};
-    int rc = probe(&c);
-    if (rc) return rc;
-    rc = ts_vtu_open(&c.r, path, err); /* prints "not a well-formed XML file" and the like */
-    if (rc) return rc == TS_VTU_ENOMEM ? TS_RESTORE_ENOMEM : TS_RESTORE_EREFUSED;
+    bool io_error = false; /* the file is read once (a pipe works): "cannot read" is 1, "not XML" 3 */
+    int rc = ts_vtu_open_ex(&c.r, path, &io_error, err); /* prints "not a well-formed XML file" and the like */
+    if (rc) return rc == TS_VTU_ENOMEM ? TS_RESTORE_ENOMEM : io_error ? TS_RESTORE_EIO : TS_RESTORE_EREFUSED;
     long it = -1;
     rc = restore(&c, p, &it);
     ts_vtu_close(c.r);

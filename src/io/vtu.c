@@ -17,6 +17,7 @@
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <libxml/parser.h>
@@ -638,13 +639,38 @@ static xmlNodePtr find_element(xmlNodePtr node, const char *name, const char *at
 
 int ts_vtu_open(ts_vtu_reader **out, const char *path, FILE *err)
 {
+    return ts_vtu_open_ex(out, path, NULL, err);
+}
+
+/* Does the document declare a DTD or entities? VTK never writes one; entity expansion (nested
+ * entities: a few kB that expand to gigabytes) is refused outright. */
+static bool has_dtd(xmlDocPtr doc)
+{
+    if (doc->intSubset || doc->extSubset) return true;
+    for (xmlNodePtr n = doc->children; n; n = n->next)
+        if (n->type == XML_DTD_NODE || n->type == XML_ENTITY_DECL) return true;
+    return false;
+}
+
+int ts_vtu_open_ex(ts_vtu_reader **out, const char *path, bool *io_error, FILE *err)
+{
     *out = NULL;
+    if (io_error) *io_error = false;
     FILE *fp = fopen(path, "rb");
     if (!fp) {
         int e = errno;
         report(err, path, "cannot open: %s", strerror(e));
+        if (io_error) *io_error = true;
         return TS_VTU_EIO;
     }
+    struct stat st;
+    if (fstat(fileno(fp), &st) == 0 && (S_ISDIR(st.st_mode) || S_ISCHR(st.st_mode) || S_ISBLK(st.st_mode))) {
+        fclose(fp);
+        report(err, path, "not a regular file or a pipe (a folder or a device)");
+        if (io_error) *io_error = true;
+        return TS_VTU_EIO;
+    }
+    /* read once, to the end or the size limit: a pipe works */
     char *buf = NULL;
     size_t len = 0, cap = 0;
     for (;;) {
@@ -656,14 +682,16 @@ int ts_vtu_open(ts_vtu_reader **out, const char *path, FILE *err)
         }
         size_t got = fread(buf + len, 1, cap - len, fp);
         len += got;
-        if (got == 0) break;
+        if (got == 0 || len > (size_t)TS_VTU_MAX_BYTES) break;
     }
     bool bad = ferror(fp) != 0;
     int e = errno;
     fclose(fp);
-    if (bad || len > INT_MAX) {
+    if (bad || len > (size_t)TS_VTU_MAX_BYTES) {
         free(buf);
-        report(err, path, "cannot read: %s", bad ? strerror(e) : "file too large");
+        if (bad) report(err, path, "cannot read: %s", strerror(e));
+        else report(err, path, "larger than the limit of %ld bytes", (long)TS_VTU_MAX_BYTES);
+        if (io_error) *io_error = true;
         return TS_VTU_EIO;
     }
     xmlParserCtxtPtr ctxt = xmlNewParserCtxt();
@@ -672,9 +700,10 @@ int ts_vtu_open(ts_vtu_reader **out, const char *path, FILE *err)
         report(err, path, "out of memory");
         return TS_VTU_ENOMEM;
     }
+    /* no XML_PARSE_NOENT (entities are not substituted), no XML_PARSE_HUGE (libxml2's limits on text
+     * nodes and nesting stay on), no DTD loading, no network */
     xmlDocPtr doc = xmlCtxtReadMemory(ctxt, buf, (int)len, path, NULL,
-                                      XML_PARSE_NONET | XML_PARSE_HUGE | XML_PARSE_NOERROR |
-                                          XML_PARSE_NOWARNING);
+                                      XML_PARSE_NONET | XML_PARSE_NOERROR | XML_PARSE_NOWARNING);
     free(buf);
     if (!doc) {
         xmlErrorPtr xe = xmlCtxtGetLastError(ctxt);
@@ -685,6 +714,12 @@ int ts_vtu_open(ts_vtu_reader **out, const char *path, FILE *err)
             report(err, path, "not a well-formed XML file");
         xmlFreeParserCtxt(ctxt);
         return TS_VTU_EIO;
+    }
+    if (has_dtd(doc)) {
+        report(err, path, "the file has a DOCTYPE declaration (a DTD or entities): not a VTK file; refused");
+        xmlFreeDoc(doc);
+        xmlFreeParserCtxt(ctxt);
+        return TS_VTU_EFORMAT;
     }
     xmlFreeParserCtxt(ctxt);
     xmlNodePtr root = xmlDocGetRootElement(doc);

@@ -43,8 +43,15 @@ int ts_vtu_read_tape(const char *path, char **text, FILE *err);
 /* A parsed VTU file, for reading many arrays without parsing the file again each time. */
 typedef struct ts_vtu_reader ts_vtu_reader;
 
+/* A VTU larger than this is refused by the reader (and by trisurf before it reads it). */
+#define TS_VTU_MAX_BYTES (1L << 30)
+
 /* Read and parse path. On success *r must be released with ts_vtu_close. */
 int ts_vtu_open(ts_vtu_reader **r, const char *path, FILE *err);
+/* The same; *io_error (if not NULL) tells a file that cannot be opened or read (a folder, a device,
+ * larger than TS_VTU_MAX_BYTES) from one that is read but not accepted. The file is read once, so a
+ * pipe works. */
+int ts_vtu_open_ex(ts_vtu_reader **r, const char *path, bool *io_error, FILE *err);
 void ts_vtu_close(ts_vtu_reader *r);
 
 /* As ts_vtu_read_array, on an open file. */

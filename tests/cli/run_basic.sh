@@ -37,6 +37,7 @@ cmp -s "$tmp/a/timestep_000002.vtu" "$tmp/c/timestep_000002.vtu" && fail "differ
 [ $rc -eq 0 ] || fail "completed run: exit $rc, expected 0"
 grep -q 'already completed' "$tmp/out" || fail "completed run: no message"
 mv "$tmp/a/dump.bin" "$tmp/dump.bin.saved"
+mv "$tmp/a/dump.bin.prev" "$tmp/dump.bin.prev.saved" # with the previous restart file the run would continue from it
 "$exe" --tape "$tape" -d "$tmp/a" -c "$opts" >/dev/null 2>"$tmp/err"; rc=$?
 [ $rc -eq 3 ] || fail "existing output without restart file: exit $rc, expected 3"
 grep -q 'force-from-tape' "$tmp/err" || fail "refusal does not mention --force-from-tape"
