@@ -607,6 +607,9 @@ struct ts_vtu_reader {
     size_t header_bytes; /* 4 (UInt32) or 8 (UInt64) */
     bool big_endian;
     int compressor;      /* 0 none, 1 zlib, -1 unsupported */
+    uint8_t *appended;   /* the bytes after '_' of <AppendedData> (raw, or base64 text), or NULL */
+    size_t appended_len;
+    bool appended_base64;
 };
 
 static bool attr_equals(xmlNodePtr node, const char *name, const char *value)
@@ -640,6 +643,69 @@ static xmlNodePtr find_element(xmlNodePtr node, const char *name, const char *at
 int ts_vtu_open(ts_vtu_reader **out, const char *path, FILE *err)
 {
     return ts_vtu_open_ex(out, path, NULL, err);
+}
+
+static const char *find_bytes(const char *hay, size_t n, const char *needle)
+{
+    size_t k = strlen(needle);
+    for (size_t i = 0; i + k <= n; i++)
+        if (hay[i] == needle[0] && memcmp(hay + i, needle, k) == 0) return hay + i;
+    return NULL;
+}
+
+/* If buf holds <AppendedData ...> _DATA </AppendedData>, move DATA (the bytes after the '_' up to the
+ * last closing tag, trailing blanks of base64 text dropped) into *data and close the gap in buf. 0, or
+ * -1 out of memory. A file without it, or with a malformed one, is left for the parser to judge. */
+static int cut_appended(char *buf, size_t *len, uint8_t **data, size_t *n, bool *base64)
+{
+    *data = NULL;
+    *n = 0;
+    const char *tag = find_bytes(buf, *len, "<AppendedData");
+    if (!tag) return 0;
+    const char *gt = memchr(tag, '>', (size_t)(buf + *len - tag));
+    if (!gt) return 0;
+    const char *us = memchr(gt, '_', (size_t)(buf + *len - gt));
+    const char *end = NULL;
+    for (const char *q = find_bytes(gt, (size_t)(buf + *len - gt), "</AppendedData>"); q;
+         q = find_bytes(q + 1, (size_t)(buf + *len - q - 1), "</AppendedData>"))
+        end = q; /* the last one: raw bytes may contain the text */
+    if (!us || !end || us > end) return 0;
+    for (const char *q = gt + 1; q < us; q++)
+        if (!strchr(" \t\r\n", *q)) return 0; /* text other than blanks before '_' */
+    *base64 = find_bytes(tag, (size_t)(gt - tag), "encoding=\"base64\"") != NULL;
+    const char *d0 = us + 1;
+    size_t dn = (size_t)(end - d0);
+    *data = malloc(dn ? dn : 1);
+    if (!*data) return -1;
+    memcpy(*data, d0, dn);
+    *n = dn;
+    if (*base64)
+        while (*n > 0 && strchr(" \t\r\n", (*data)[*n - 1])) (*n)--;
+    size_t tail = (size_t)(buf + *len - end);
+    memmove((char *)d0, end, tail);
+    *len = (size_t)(d0 - buf) + tail;
+    return 0;
+}
+
+/* The text of a DataArray: its direct text children only (VTK writes <InformationKey> elements with
+ * <Value> texts inside a DataArray: they are not data). xmlFree the result; NULL out of memory. */
+static xmlChar *array_text(xmlNodePtr node)
+{
+    size_t n = 0;
+    for (xmlNodePtr c = node->children; c; c = c->next)
+        if ((c->type == XML_TEXT_NODE || c->type == XML_CDATA_SECTION_NODE) && c->content)
+            n += strlen((const char *)c->content);
+    xmlChar *s = xmlMalloc(n + 1);
+    if (!s) return NULL;
+    size_t k = 0;
+    for (xmlNodePtr c = node->children; c; c = c->next)
+        if ((c->type == XML_TEXT_NODE || c->type == XML_CDATA_SECTION_NODE) && c->content) {
+            size_t m = strlen((const char *)c->content);
+            memcpy(s + k, c->content, m);
+            k += m;
+        }
+    s[k] = 0;
+    return s;
 }
 
 /* Does the document declare a DTD or entities? VTK never writes one; entity expansion (nested
@@ -694,9 +760,20 @@ int ts_vtu_open_ex(ts_vtu_reader **out, const char *path, bool *io_error, FILE *
         if (io_error) *io_error = true;
         return TS_VTU_EIO;
     }
+    /* VTK's appended data (<AppendedData encoding="raw|base64"> _bytes </AppendedData>, the default of
+     * its writers and of ParaView's Save Data) is cut out before parsing: raw bytes are not XML */
+    uint8_t *appended = NULL;
+    size_t appended_len = 0;
+    bool appended_base64 = false;
+    if (cut_appended(buf, &len, &appended, &appended_len, &appended_base64) != 0) {
+        free(buf);
+        report(err, path, "out of memory");
+        return TS_VTU_ENOMEM;
+    }
     xmlParserCtxtPtr ctxt = xmlNewParserCtxt();
     if (!ctxt) {
         free(buf);
+        free(appended);
         report(err, path, "out of memory");
         return TS_VTU_ENOMEM;
     }
@@ -705,6 +782,7 @@ int ts_vtu_open_ex(ts_vtu_reader **out, const char *path, bool *io_error, FILE *
     xmlDocPtr doc = xmlCtxtReadMemory(ctxt, buf, (int)len, path, NULL,
                                       XML_PARSE_NONET | XML_PARSE_NOERROR | XML_PARSE_NOWARNING);
     free(buf);
+    if (!doc) free(appended);
     if (!doc) {
         xmlErrorPtr xe = xmlCtxtGetLastError(ctxt);
         if (xe && xe->message)
@@ -717,6 +795,7 @@ int ts_vtu_open_ex(ts_vtu_reader **out, const char *path, bool *io_error, FILE *
     }
     if (has_dtd(doc)) {
         report(err, path, "the file has a DOCTYPE declaration (a DTD or entities): not a VTK file; refused");
+        free(appended);
         xmlFreeDoc(doc);
         xmlFreeParserCtxt(ctxt);
         return TS_VTU_EFORMAT;
@@ -725,17 +804,22 @@ int ts_vtu_open_ex(ts_vtu_reader **out, const char *path, bool *io_error, FILE *
     xmlNodePtr root = xmlDocGetRootElement(doc);
     if (!root || !is_element(root, "VTKFile")) {
         report(err, path, "not a VTK XML file (no VTKFile root element)");
+        free(appended);
         xmlFreeDoc(doc);
         return TS_VTU_EFORMAT;
     }
     ts_vtu_reader *r = calloc(1, sizeof *r);
     if (!r || !(r->path = copy_string(path))) {
         free(r);
+        free(appended);
         xmlFreeDoc(doc);
         report(err, path, "out of memory");
         return TS_VTU_ENOMEM;
     }
     r->doc = doc;
+    r->appended = appended;
+    r->appended_len = appended_len;
+    r->appended_base64 = appended_base64;
     r->header_bytes = attr_equals(root, "header_type", "UInt64") ? 8 : 4;
     r->big_endian = attr_equals(root, "byte_order", "BigEndian");
     xmlChar *comp = xmlGetProp(root, (const xmlChar *)"compressor");
@@ -752,6 +836,7 @@ void ts_vtu_close(ts_vtu_reader *r)
     if (!r) return;
     xmlFreeDoc(r->doc);
     free(r->path);
+    free(r->appended);
     free(r);
 }
 
@@ -836,6 +921,9 @@ static int decode_ascii(const char *text, double **out, size_t *count)
 }
 
 /* Binary (base64, maybe zlib) values of text into a malloc'ed byte array. */
+static int decode_blocks(const ts_vtu_reader *r, uint8_t *bytes, size_t nb, uint8_t **out, size_t *nbytes,
+                         const char **why);
+
 static int decode_binary(const ts_vtu_reader *r, const char *text, uint8_t **out, size_t *nbytes,
                          const char **why)
 {
@@ -848,6 +936,50 @@ static int decode_binary(const ts_vtu_reader *r, const char *text, uint8_t **out
         *why = "invalid base64 data";
         return TS_VTU_EFORMAT;
     }
+    return decode_blocks(r, bytes, nb, out, nbytes, why);
+}
+
+/* An appended array at byte offset off of the appended data: its header and data from there (raw, or
+ * base64 decoded from there to the end; the bytes past the array are ignored). */
+static int decode_appended(const ts_vtu_reader *r, const char *offset, uint8_t **out, size_t *nbytes,
+                           const char **why)
+{
+    char *end;
+    errno = 0;
+    unsigned long long off = offset ? strtoull(offset, &end, 10) : 0;
+    if (!r->appended) {
+        *why = "format=\"appended\" but no <AppendedData> with '_' marker";
+        return TS_VTU_EFORMAT;
+    }
+    if (!offset || end == offset || *end || errno || offset[0] == '-' || off >= r->appended_len) {
+        *why = "missing or invalid offset into the appended data";
+        return TS_VTU_EFORMAT;
+    }
+    size_t avail = r->appended_len - (size_t)off;
+    uint8_t *bytes;
+    size_t nb;
+    if (r->appended_base64) {
+        bytes = malloc(3 * (avail / 4) + 3);
+        if (!bytes) return TS_VTU_ENOMEM;
+        nb = ts_b64_decode((const char *)r->appended + off, avail, bytes);
+        if (nb == (size_t)-1) {
+            free(bytes);
+            *why = "invalid base64 data in the appended data";
+            return TS_VTU_EFORMAT;
+        }
+    } else {
+        bytes = malloc(avail);
+        if (!bytes) return TS_VTU_ENOMEM;
+        memcpy(bytes, r->appended + off, avail);
+        nb = avail;
+    }
+    return decode_blocks(r, bytes, nb, out, nbytes, why);
+}
+
+/* Header and (maybe zlib) blocks of binary data, decoded bytes in bytes[0..nb) (taken over). */
+static int decode_blocks(const ts_vtu_reader *r, uint8_t *bytes, size_t nb, uint8_t **out, size_t *nbytes,
+                         const char **why)
+{
     const size_t ws = r->header_bytes;
     const bool big = r->big_endian;
     if (r->compressor == 0) {
@@ -949,17 +1081,23 @@ int ts_vtu_array(const ts_vtu_reader *r, const char *name, double **out, size_t 
         rc = TS_VTU_EFORMAT;
     }
     if (rc == TS_VTU_OK) {
-        content = xmlNodeGetContent(node);
+        content = array_text(node);
         if (!content) rc = TS_VTU_ENOMEM;
     }
     if (rc == TS_VTU_OK) {
         if (!format || strcmp((const char *)format, "ascii") == 0) {
             rc = decode_ascii((const char *)content, &vals, &count);
             if (rc == TS_VTU_EFORMAT) why = "invalid ASCII value";
-        } else if (strcmp((const char *)format, "binary") == 0) {
+        } else if (strcmp((const char *)format, "binary") == 0 || strcmp((const char *)format, "appended") == 0) {
             uint8_t *bytes = NULL;
             size_t nbytes = 0;
-            rc = decode_binary(r, (const char *)content, &bytes, &nbytes, &why);
+            if (strcmp((const char *)format, "binary") == 0) {
+                rc = decode_binary(r, (const char *)content, &bytes, &nbytes, &why);
+            } else {
+                xmlChar *off = xmlGetProp(node, (const xmlChar *)"offset");
+                rc = decode_appended(r, (const char *)off, &bytes, &nbytes, &why);
+                xmlFree(off);
+            }
             if (rc == TS_VTU_OK && nbytes % size != 0) {
                 why = "data size is not a multiple of the value size";
                 rc = TS_VTU_EFORMAT;
@@ -973,7 +1111,7 @@ int ts_vtu_array(const ts_vtu_reader *r, const char *name, double **out, size_t 
             }
             free(bytes);
         } else {
-            why = "unsupported format (appended data is not read)";
+            why = "unsupported format (ascii, binary and appended are read)";
             rc = TS_VTU_EFORMAT;
         }
     }

@@ -14,7 +14,15 @@
 #include <sys/stat.h>
 
 #include "fuzz_restart.h"
+#include "fuzz_targets.h"
 #include "restart.h"
+
+/* The target replayed: the restart reader by default; -DTS_FUZZ_TARGET=ts_fuzz_tape_one or
+ * ts_fuzz_vtu_one for the others, whose "bad-" files must give any refusal (a code > 0). */
+#ifndef TS_FUZZ_TARGET
+#define TS_FUZZ_TARGET ts_fuzz_restart_one
+#define TS_FUZZ_BAD_CODE TS_RESTART_REFUSED
+#endif
 
 typedef struct opts {
     bool check_names, verbose;
@@ -67,28 +75,36 @@ static void replay_file(const char *path, const char *base, opts *o)
     size_t len = 0;
     uint8_t *data = slurp(path, &len);
     if (!data) {
-        fprintf(stderr, "fuzz_restart: cannot read %s\n", path);
+        fprintf(stderr, "fuzz: cannot read %s\n", path);
         o->failures++;
         return;
     }
-    int rc = ts_fuzz_restart_one(data, len, o->verbose ? stderr : NULL);
+    int rc = TS_FUZZ_TARGET(data, len, o->verbose ? stderr : NULL);
     free(data);
     o->files++;
     if (rc < 0) {
-        fprintf(stderr, "fuzz_restart: %s: cannot create the generator\n", path);
+        fprintf(stderr, "fuzz: %s: cannot create the generator\n", path);
         o->failures++;
         return;
     }
-    if (o->verbose) fprintf(stderr, "fuzz_restart: %s: code %d\n", path, rc);
+    if (o->verbose) fprintf(stderr, "fuzz: %s: code %d\n", path, rc);
     if (!o->check_names) return;
     if (strncmp(base, "ok-", 3) == 0 && rc != TS_RESTART_OK &&
         !(rc == TS_RESTART_REFUSED && !host_like_corpus())) {
-        fprintf(stderr, "fuzz_restart: %s: expected to be accepted, got code %d\n", path, rc);
-        o->failures++;
-    } else if (strncmp(base, "bad-", 4) == 0 && rc != TS_RESTART_REFUSED) {
-        fprintf(stderr, "fuzz_restart: %s: expected to be refused (code 3), got code %d\n", path, rc);
+        fprintf(stderr, "fuzz: %s: expected to be accepted, got code %d\n", path, rc);
         o->failures++;
     }
+#ifdef TS_FUZZ_BAD_CODE
+    else if (strncmp(base, "bad-", 4) == 0 && rc != TS_FUZZ_BAD_CODE) {
+        fprintf(stderr, "fuzz: %s: expected to be refused (code %d), got code %d\n", path, TS_FUZZ_BAD_CODE, rc);
+        o->failures++;
+    }
+#else
+    else if (strncmp(base, "bad-", 4) == 0 && rc <= 0) {
+        fprintf(stderr, "fuzz: %s: expected to be refused, got code %d\n", path, rc);
+        o->failures++;
+    }
+#endif
 }
 
 static int by_name(const void *a, const void *b) { return strcmp(*(char *const *)a, *(char *const *)b); }
@@ -97,7 +113,7 @@ static void replay_dir(const char *dir, opts *o)
 {
     DIR *d = opendir(dir);
     if (!d) {
-        fprintf(stderr, "fuzz_restart: cannot open folder %s\n", dir);
+        fprintf(stderr, "fuzz: cannot open folder %s\n", dir);
         o->failures++;
         return;
     }
@@ -160,6 +176,6 @@ int main(int argc, char **argv)
                 argv[0]);
         return 2;
     }
-    fprintf(stderr, "fuzz_restart: replayed %d files, %d failures\n", o.files, o.failures);
+    fprintf(stderr, "fuzz: replayed %d files, %d failures\n", o.files, o.failures);
     return o.failures ? 1 : 0;
 }

@@ -1,0 +1,3 @@
+# An unknown binding mode.
+nshell = 10
+binding = exclusiv

@@ -1,0 +1,1 @@
+curvature_model=10

@@ -1,0 +1,2 @@
+nshell=10
+dmax=0.9

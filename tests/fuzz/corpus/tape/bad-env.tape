@@ -1,0 +1,1 @@
+nshell = ${NSHELL}

@@ -1,0 +1,2 @@
+# nshell must be at least 1
+nshell=0

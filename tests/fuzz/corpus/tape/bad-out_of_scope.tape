@@ -1,0 +1,11 @@
+internal_poly=1
+nfil=2
+nfono=3
+xi=100
+R_nucleus=0
+R_nucleusX=4.5
+R_nucleusY=0
+R_nucleusZ=0
+plane_confinement_switch=1
+plane_d=10
+plane_F=1.0

@@ -1,0 +1,2 @@
+!nshell=abc,xk0=3
+nshell=4

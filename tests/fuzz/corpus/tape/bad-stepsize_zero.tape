@@ -1,0 +1,4 @@
+nshell=10
+
+
+stepsize = 0

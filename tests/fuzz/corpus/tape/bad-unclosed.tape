@@ -1,0 +1,2 @@
+species a {
+ c0=1

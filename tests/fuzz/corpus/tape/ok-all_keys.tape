@@ -1,0 +1,66 @@
+# Every key this program accepts, each set to a valid value different from its default
+# (tests/unit/test_tape.c checks that every name of ts_tape_keys() appears here).
+nshell = 12
+dmax = 1.65
+dmin_interspecies = 1.1
+xk0 = 25
+xk2 = -3.5
+stepsize = 0.12
+pswitch = 1
+pressure = 0.25
+constvolswitch = 2
+constvolprecision = 1e-10
+constareaswitch = 2
+stretchswitch = 1
+xkA0 = 2.5
+number_of_vertices_with_c0 = 100
+c0 = -0.25
+w = 2.5
+F = 0.4
+bond_model = 3
+binding = table
+binding_table = {"cmc:cmc=2.5", "membrane:cmc=0.5"}
+curvature_model = 2
+curvature_scheme = julicher
+prevent_obtuse = 1
+force_model = 17
+vicsek_strength = 0.5
+vicsek_radius = 8
+type_of_adhesion_model = 3
+adhesion_switch = 1
+adhesion_cuttoff = 0.5
+adhesion_cutoff = 0.75
+adhesion_strength = 0.25
+adhesion_radius = 12
+z_adhesion = -9.5
+allow_xy_plane_movement = 1
+force_balance_along_z_axis = 1
+mcsweeps = 5000
+inititer = 3
+iterations = 40
+quiet = yes
+random_seed = 123456789
+spherical_harmonics_coefficients = 6
+nxmax = 60
+nymax = 70
+nzmax = 80
+# accepted and ignored
+multiprocessing = none
+smp_cores = 4
+cluster_nodes = 1
+distributed_processes = 1
+# out of scope: switches at 0, parameters ignored
+npoly = 0
+nmono = 10
+k_spring = 100
+internal_poly = 0
+nfil = 0
+nfono = 5
+xi = 50
+R_nucleus = 0
+R_nucleusX = 0
+R_nucleusY = 0
+R_nucleusZ = 0
+plane_confinement_switch = 0
+plane_d = 12
+plane_F = 2

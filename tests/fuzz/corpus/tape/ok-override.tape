@@ -1,0 +1,3 @@
+!nshell=5
+nshell=4
+mcsweeps=10
