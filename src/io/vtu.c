@@ -1015,6 +1015,13 @@ static int decode_blocks(const ts_vtu_reader *r, uint8_t *bytes, size_t nb, uint
     }
     size_t hsize = (size_t)(3 + nblocks) * ws;
     size_t total = nblocks == 0 ? 0 : (size_t)((nblocks - 1) * bsize + (last ? last : bsize));
+    /* zlib expands at most about 1032-fold: a header that claims more than the compressed bytes can
+     * hold (or more than the file limit) is refused before anything is allocated for it */
+    if (total > (size_t)TS_VTU_MAX_BYTES || total / 1100 > nb) {
+        free(bytes);
+        *why = "compression header claims more data than the compressed bytes can hold";
+        return TS_VTU_EFORMAT;
+    }
     uint8_t *raw = malloc(total ? total : 1);
     if (!raw) {
         free(bytes);

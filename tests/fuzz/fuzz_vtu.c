@@ -42,7 +42,7 @@ int ts_fuzz_vtu_one(const uint8_t *data, size_t size, FILE *err)
         const char *why = NULL;
         if (ts_mesh_validate(&v.m, &why) != 0) abort();
         ts_rng *rng = ts_rng_create(1);
-        if (rng && v.m.nv <= 2000) {
+        if (rng && v.m.nv <= 200) { /* small states only: the reader is the target */
             ts_sweep(&v, rng);
             if (ts_mesh_validate(&v.m, &why) != 0) abort();
         }
