@@ -372,8 +372,10 @@ static int run(const ts_cli *cli, ts_tape *tape)
         fprintf(stderr, "trisurf: error: cannot create output folder %s: %s\n", cli->dir, strerror(errno));
         return TS_EXIT_IO;
     }
+    int status = check_tape_not_output(cli, tape->path); /* before the lock, which truncates .lock */
+    if (status) return status;
     int lock_fd = -1;
-    int status = lock_dir(cli->dir, &lock_fd);
+    status = lock_dir(cli->dir, &lock_fd);
     if (status) return status;
 
     char *pvd_path = join(cli->dir, cli->pvd);
@@ -391,8 +393,6 @@ static int run(const ts_cli *cli, ts_tape *tape)
         goto out;
     }
 
-    status = check_tape_not_output(cli, tape->path);
-    if (status) goto out;
     char *prev_path = join(cli->dir, cli->dump);
     if (prev_path) {
         char *pp = realloc(prev_path, strlen(prev_path) + 6);
