@@ -103,7 +103,15 @@ cmp -s "$d/dump.bin" "$tmp/first-clean/dump.bin" || fail "run after a partial fi
 d="$tmp/corrupt"
 "$exe" --tape "$tape" -d "$d" -c "nshell=3,mcsweeps=5,iterations=2,quiet=true,number_of_vertices_with_c0=5" >/dev/null 2>&1 || fail "small run"
 printf 'garbage' | dd of="$d/dump.bin" bs=1 seek=200 conv=notrunc 2>/dev/null
+cp "$d/dump.bin.prev" "$tmp/prev.saved"
+mv "$d/dump.bin.prev" "$tmp/prev.moved" # without the previous restart file (with it the run continues from it)
 "$exe" --tape "$tape" -d "$d" -c "nshell=3,mcsweeps=5,iterations=3,quiet=true,number_of_vertices_with_c0=5" >/dev/null 2>"$tmp/err"; rc=$?
 [ $rc -eq 3 ] || fail "corrupt restart file: exit $rc, expected 3"
 grep -qi 'crc\|corrupt' "$tmp/err" || fail "corrupt message: $(cat "$tmp/err")"
+# with an intact dump.bin.prev the run continues from it, saying so
+mv "$tmp/prev.moved" "$d/dump.bin.prev"
+"$exe" --tape "$tape" -d "$d" -c "nshell=3,mcsweeps=5,iterations=3,quiet=true,number_of_vertices_with_c0=5" >/dev/null 2>"$tmp/err" ||
+    fail "corrupt restart file with an intact dump.bin.prev: $(cat "$tmp/err")"
+grep -q 'continuing from the previous restart file' "$tmp/err" || fail "no note on the previous restart file: $(cat "$tmp/err")"
+[ -s "$d/timestep_000002.vtu" ] || fail "the run continued from dump.bin.prev did not complete"
 echo ok
