@@ -212,6 +212,7 @@ static void install_signals(void)
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_signal;
+    sa.sa_flags = SA_RESTART; /* the run polls stop_signal; file writes in progress just continue */
     sigemptyset(&sa.sa_mask);
     sigaction(SIGTERM, &sa, NULL);
     sigaction(SIGINT, &sa, NULL);
@@ -383,6 +384,9 @@ static int run(const ts_cli *cli, ts_tape *tape)
     int lock_fd = -1;
     status = lock_dir(cli->dir, &lock_fd);
     if (status) return status;
+    /* From here on a stop signal is a request to checkpoint: it is honoured at the first sweep (a signal
+     * that arrives while the state is still being built or restored used to kill the process, exit 143). */
+    install_signals();
 
     char *pvd_path = join(cli->dir, cli->pvd);
     char *stats_path = join(cli->dir, "statistics.csv");
@@ -586,7 +590,6 @@ static int run(const ts_cli *cli, ts_tape *tape)
             goto out;
         }
     }
-    install_signals();
 
     const bool progress = !quiet && isatty(STDERR_FILENO);
     const long total = v.p.inititer + v.p.iterations;

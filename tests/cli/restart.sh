@@ -29,8 +29,12 @@ for kind in passive active; do
     # signals: stop at a random moment with SIGTERM, SIGINT or SIGUSR1, then continue with the same command
     d="$tmp/sig-$kind"; n=0; stopped=0
     for sig in TERM USR1 INT TERM; do
+        rm -f "$d/.lock"
         "$exe" --tape "$tape" -d "$d" -c "$opts" >/dev/null 2>"$tmp/err" &
         pid=$!
+        # the random moment counts from when the run holds its folder (a loaded sanitizer build can take
+        # longer than the sleep just to start)
+        i=0; while [ ! -s "$d/.lock" ] && [ $i -lt 400 ] && kill -0 $pid 2>/dev/null; do sleep 0.05; i=$((i + 1)); done
         sleep 0.$(( (n * 37 + 13) % 30 + 5 ))
         kill -s $sig $pid 2>/dev/null
         wait $pid; rc=$?
