@@ -14,6 +14,7 @@
 
 #include "analysis_io.h"
 #include "cli.h"
+#include "fsutil.h"
 #include "plot.h"
 
 static void usage(FILE *out)
@@ -44,26 +45,6 @@ static bool is_dir(const char *path)
 {
     struct stat st;
     return stat(path, &st) == 0 && S_ISDIR(st.st_mode);
-}
-
-/* mkdir -p */
-static int make_dir(const char *path)
-{
-    if (is_dir(path)) return 0;
-    char *p = strdup(path);
-    if (!p) return -1;
-    for (char *s = p + 1; *s; s++) {
-        if (*s != '/') continue;
-        *s = 0;
-        if (mkdir(p, 0755) != 0 && errno != EEXIST) {
-            free(p);
-            return -1;
-        }
-        *s = '/';
-    }
-    int rc = mkdir(p, 0755) != 0 && errno != EEXIST ? -1 : 0;
-    free(p);
-    return rc == 0 && is_dir(path) ? 0 : -1;
 }
 
 /* timestep_K.vtu: K, or -1 for another name */
@@ -231,7 +212,7 @@ int ts_analyze_main(int argc, char **argv)
         }
         if (!outdir) outdir = ".";
     }
-    if (make_dir(outdir) != 0) {
+    if (ts_mkdir_p(outdir) != 0) {
         fprintf(stderr, "%s: error: cannot create the output folder: %s\n", outdir, strerror(errno));
         status = TS_EXIT_IO;
         goto out;

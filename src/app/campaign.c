@@ -15,6 +15,7 @@
 
 #include "campaign_spec.h"
 #include "cli.h"
+#include "fsutil.h"
 #include "tape.h"
 
 /* A growing string. */

@@ -84,26 +84,6 @@ int ts_write_if_changed(const char *path, const char *text, int mode, int *chang
     return 0;
 }
 
-int ts_mkdir_p(const char *path)
-{
-    char *p = strdup(path);
-    if (!p) return -1;
-    for (char *s = p + 1; *s; s++) {
-        if (*s != '/') continue;
-        *s = 0;
-        if (mkdir(p, 0755) != 0 && errno != EEXIST) {
-            free(p);
-            return -1;
-        }
-        *s = '/';
-    }
-    int rc = mkdir(p, 0755) != 0 && errno != EEXIST ? -1 : 0;
-    free(p);
-    struct stat st;
-    if (rc == 0 && (stat(path, &st) != 0 || !S_ISDIR(st.st_mode))) rc = -1;
-    return rc;
-}
-
 int ts_csv_split(char *line, char **fields, int max)
 {
     int n = 0;

@@ -82,7 +82,6 @@ char *ts_path_join(const char *a, const char *b);
 char *ts_read_text(const char *path, size_t *len); /* NULL if unreadable */
 /* Write path atomically (path.tmp + rename) unless it already holds exactly text. *changed set. */
 int ts_write_if_changed(const char *path, const char *text, int mode, int *changed, FILE *err);
-int ts_mkdir_p(const char *path);
 /* Split a CSV line in place on ',' (no quoting: the files written here have none). */
 int ts_csv_split(char *line, char **fields, int max);
 

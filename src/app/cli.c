@@ -11,6 +11,8 @@ void ts_cli_usage(FILE *out)
     fputs("Usage: trisurf [--tape FILE] [-d DIR] [-o PVD] [-f DUMP] [-c key=value,...]\n"
           "               [--force-from-tape] [--restore-from-vtk FILE] [--version] [--help]\n"
           "       trisurf analyze|plot ... (measures, steady state, phase; PNGs: trisurf analyze --help)\n"
+          "       trisurf sweep SPEC | sweep --status SPEC|DIR | collect SWEEPDIR (sweeps on SLURM or\n"
+          "               GNU parallel; docs/cluster.md)\n"
           "\n"
           "Monte Carlo simulation of a triangulated vesicle with curved membrane proteins (CMC).\n"
           "Reads the tape (libconfuse key = value; see docs/tape.md) and writes into DIR:\n"

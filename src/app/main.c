@@ -20,6 +20,7 @@
 #include "campaign.h"
 #include "cli.h"
 #include "energy.h"
+#include "fsutil.h"
 #include "population.h"
 #include "plot.h"
 #include "pvd.h"
@@ -59,31 +60,6 @@ static char *join(const char *dir, const char *name)
     char *s = malloc(n);
     if (s) snprintf(s, n, "%s/%s", dir, name);
     return s;
-}
-
-/* mkdir -p */
-static int make_dir(const char *path)
-{
-    if (!*path) {
-        errno = ENOENT;
-        return -1;
-    }
-    char *p = strdup(path);
-    if (!p) return -1;
-    for (char *s = p + 1; *s; s++) {
-        if (*s != '/') continue;
-        *s = 0;
-        if (mkdir(p, 0755) != 0 && errno != EEXIST) {
-            free(p);
-            return -1;
-        }
-        *s = '/';
-    }
-    int rc = mkdir(p, 0755) != 0 && errno != EEXIST ? -1 : 0;
-    free(p);
-    struct stat st;
-    if (rc == 0 && (stat(path, &st) != 0 || !S_ISDIR(st.st_mode))) rc = -1;
-    return rc;
 }
 
 static int is_output_name(const char *name, const ts_cli *c)
@@ -375,7 +351,7 @@ static int run(const ts_cli *cli, ts_tape *tape)
 {
     ts_params *p = &tape->p;
     const bool quiet = p->quiet;
-    if (make_dir(cli->dir) != 0) {
+    if (ts_mkdir_p(cli->dir) != 0) {
         fprintf(stderr, "trisurf: error: cannot create output folder %s: %s\n", cli->dir, strerror(errno));
         return TS_EXIT_IO;
     }
