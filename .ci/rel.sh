@@ -5,6 +5,12 @@
 # already runs under the sanitizers in .ci/run's sanitizer pass. Skipped without clang.
 set -eu
 cd "$(dirname "$0")/.."
+if [ "$(id -u)" = 0 ]; then SUDO=; else SUDO=sudo; fi
+# Clang and its fuzzer/sanitizer runtimes from Debian (a fresh machine has clang-format and clang-tidy only).
+if ! command -v clang >/dev/null 2>&1 || ! dpkg -s libclang-rt-14-dev >/dev/null 2>&1; then
+    DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends clang libclang-rt-14-dev \
+        >/dev/null || echo "rel.sh: clang could not be installed"
+fi
 if ! command -v clang >/dev/null 2>&1; then
     echo "rel.sh: no clang: the libFuzzer smoke runs are skipped"
     exit 0
