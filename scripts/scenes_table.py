@@ -1,191 +1,309 @@
 #!/usr/bin/env python3
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""The table of docs/scenes.md from validation/results/scenes.csv (written by `ts_validate scene`).
+"""The scene table of docs/scenes.md, at steady state (validation/scenes.sh; issue 20).
 
-For each scene (tape) and each candidate model (nshell, scheme) the replicas (seeds) are averaged;
-the error of a point is the larger of the combined block error sqrt(sum se^2) / R and half the spread
-of the replicas (for R = 2, the standard error of their mean). Each candidate is compared with REF,
-nshell 30 with the cotangent scheme, on the tested measures l1, l2, l3 (gyration eigenvalues over
-their sum) and mean_cluster (the paper's <N>): relative deviation d = (model - REF) / REF, its error
-s = sqrt(err_model^2 + err_REF^2) / |REF|. A measure passes if |d| <= TOL (10 %); the verdict is firm
-when | |d| - TOL | > 2 s, else borderline. Per scene the chosen model is the passing candidate with
-the smallest nshell, then the lowest CPU time per sweep; speed-up = CPU per sweep of REF / of it.
+Two subcommands:
 
-Writes validation/results/scenes_summary.csv (one row per candidate) and replaces the text between
-the markers <!-- scenes-table begin --> and <!-- scenes-table end --> of docs/scenes.md. Standard
-library only.
+  collect  read the run folders of validation/scenes.sh (each analysed by `trisurf analyze`:
+           summary.csv, summary.json, analysis.csv; docs/analysis.md) and write
+           validation/results/scenes_runs.csv (one row per run: whether the detector called it
+           steady, the steady-window mean, error, tau, n_eff and start of each tested measure, the
+           CPU time) and scenes_series.csv (the tested measures per snapshot, for plots and checks).
+           A run folder without summary.csv is written as status "unfinished".
+  table    from scenes_runs.csv (and scenes_speed.csv, the callgrind instruction counts) write
+           scenes_summary.csv (one row per scene and candidate nshell) and the text between the
+           markers <!-- scenes-table begin --> and <!-- scenes-table end --> of docs/scenes.md.
+           Deterministic: the same CSV give the same bytes.
 
-usage: scripts/scenes_table.py [--csv FILE] [--summary FILE] [--doc FILE] [--tol 0.10] [--ref-nshell 30]
+The comparison (docs/scenes.md, "How a candidate is judged"): per scene and nshell, the steady-window
+means of the runs that the detector called steady are averaged over seeds; the error of that average
+is the seed-to-seed standard deviation / sqrt(k) (k steady seeds). A candidate's relative deviation
+from REF is d = (cand - REF) / REF with error s = sqrt(se_cand^2 + se_REF^2) / |REF|. The tolerance
+of a measure is T = max(TOL, 2 cv_REF), cv_REF being REF's seed-to-seed standard deviation over its
+mean: never tighter than the spread of REF's own seeds. Verdict: "pass" if |d| + 2 s <= T, "fail" if
+|d| - 2 s > T, otherwise "open" (the seeds do not resolve it). A candidate is accepted for a scene when
+every tested measure passes and at least 3 seeds of it and of REF are steady. Standard library only.
 """
 import argparse
 import csv
+import json
 import math
 import os
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-TESTED = ["l1", "l2", "l3", "mean_cluster"]
-SHAPE = ["l1", "l2", "l3"]
-REF = (30, "cotangent")  # --ref-nshell changes the nshell (validation/scenes.sh --quick)
-SCHEME_ORDER = {"cotangent": 0, "cotangent_mixed": 1, "julicher": 2}
-SHORT = {"cotangent": "cot", "cotangent_mixed": "mix", "julicher": "jul"}
 BEGIN, END = "<!-- scenes-table begin -->", "<!-- scenes-table end -->"
+# tested measures: name in scenes_runs.csv, how it is made from analyze's summary, label in the doc
+TESTED = [
+    ("mean_cluster", "cmc_mean_cluster_size", "⟨N⟩"),
+    ("largest_share", "cmc_largest_cluster", "largest share"),
+    ("lbar_p", "lbar_p", "ℓ̄_p"),
+    ("l1_per_n", "lambda1", "λ₁²/N"),
+    ("l2_per_n", "lambda2", "λ₂²/N"),
+    ("l3_per_n", "lambda3", "λ₃²/N"),
+]
+STATS = ["mean", "err", "tau", "neff", "start", "steady"]
+MIN_SEEDS = 3
 
 
-def point(rows):
-    """Mean over replicas, error, mean CPU per sweep."""
-    out = {"seeds": len(rows), "nv": int(rows[0]["nv"]), "sweeps": int(rows[0]["sweeps"])}
-    for m in TESTED + ["rg2_per_n", "largest_frac", "wmean_cluster"]:
-        xs = [float(r[m]) for r in rows]
-        es = [float(r[m + "_err"]) for r in rows]
+def fnum(x):
+    return f"{x:.6g}"
+
+
+def collect(a):
+    jobs = []
+    with open(a.jobs) as f:
+        for line in f:
+            p = line.split()
+            if len(p) == 5:
+                jobs.append((p[0], int(p[1]), int(p[2]), int(p[3]), int(p[4])))
+    jobs.sort(key=lambda j: (j[0], -j[1], j[4]))
+    head = ["scene", "nshell", "vertices", "seed", "scheme", "relax_sweeps", "planned_sweeps", "sweeps",
+            "snapshots", "status", "phase", "cpu_s", "reason"]
+    for m, _, _ in TESTED:
+        head += [f"{m}_{s}" for s in STATS]
+    rows, series = [], []
+    for scene, ns, relax, rec, seed in jobs:
+        d = os.path.join(a.work, f"{scene}-n{ns}-s{seed}")
+        n = 5 * ns * ns + 2
+        row = {"scene": scene, "nshell": ns, "vertices": n, "seed": seed, "scheme": "cotangent",
+               "relax_sweeps": relax * a.mcsweeps, "planned_sweeps": (relax + rec) * a.mcsweeps}
+        cpu = float("nan")
+        try:
+            with open(d + ".time") as f:
+                u, s = f.read().split()[-2:]
+                cpu = float(u) + float(s)
+        except (OSError, ValueError):
+            pass
+        row["cpu_s"] = f"{cpu:.1f}"
+        summ = os.path.join(d, "summary.csv")
+        if not os.path.exists(summ):
+            row.update({"sweeps": "nan", "snapshots": 0, "status": "unfinished", "phase": "", "reason": "not run to its end"})
+            for m, _, _ in TESTED:
+                row.update({f"{m}_{s}": "nan" for s in STATS})
+            rows.append(row)
+            continue
+        with open(summ, newline="") as f:
+            sm = next(csv.DictReader(f))
+        with open(os.path.join(d, "summary.json")) as f:
+            js = json.load(f)
+        cmc = float(sm["cmc_mean"])
+        row["sweeps"] = sm["sweeps"]
+        row["snapshots"] = sm["snapshots"]
+        row["status"] = "steady" if sm["steady"] == "1" else "unsteady"
+        row["phase"] = sm["phase"]
+        reason = js.get("reason") or ""
+        row["reason"] = reason if isinstance(reason, str) else json.dumps(reason, sort_keys=True)
+        for m, src, _ in TESTED:
+            scale = 1.0
+            if m == "largest_share":
+                scale = 1.0 / cmc
+            elif m.endswith("_per_n"):
+                scale = 1.0 / n
+            for s in ["mean", "err"]:
+                row[f"{m}_{s}"] = fnum(float(sm[f"{src}_{s}"]) * scale)
+            row[f"{m}_tau"] = fnum(float(sm[f"{src}_tau"]))
+            row[f"{m}_neff"] = fnum(float(sm[f"{src}_neff"]))
+            row[f"{m}_start"] = sm[f"{src}_start"]
+            st = js.get("measures", {}).get(src, {}).get("steady")
+            row[f"{m}_steady"] = "1" if st else "0"
+        rows.append(row)
+        with open(os.path.join(d, "analysis.csv"), newline="") as f:
+            for r in csv.DictReader(f):
+                sr = {"scene": scene, "nshell": ns, "seed": seed, "sweeps": r["sweeps"]}
+                for m, src, _ in TESTED:
+                    v = float(r[src])
+                    if m == "largest_share":
+                        v /= float(r["cmc"])
+                    elif m.endswith("_per_n"):
+                        v /= n
+                    sr[m] = fnum(v)
+                series.append(sr)
+    with open(a.runs, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=head, lineterminator="\n")
+        w.writeheader()
+        w.writerows(rows)
+    with open(a.series, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=["scene", "nshell", "seed", "sweeps"] + [m for m, _, _ in TESTED],
+                           lineterminator="\n")
+        w.writeheader()
+        w.writerows(series)
+    print(f"scenes_table: {len(rows)} runs -> {a.runs}, {len(series)} snapshots -> {a.series}")
+
+
+def group(runs, scene, ns):
+    return [r for r in runs if r["scene"] == scene and int(r["nshell"]) == ns]
+
+
+def point(rs):
+    """Seed average over the steady runs: mean, standard error, relative seed scatter (cv)."""
+    st = [r for r in rs if r["status"] == "steady"]
+    out = {"k": len(st), "all": len(rs)}
+    for m, _, _ in TESTED:
+        xs = [float(r[m + "_mean"]) for r in st]
+        xs = [x for x in xs if math.isfinite(x)]
+        if not xs:
+            out[m] = (float("nan"), float("nan"), float("nan"))
+            continue
         mean = sum(xs) / len(xs)
-        blk = math.sqrt(sum(e * e for e in es)) / len(es)
-        spread = (max(xs) - min(xs)) / 2 if len(xs) > 1 else 0.0
-        out[m] = (mean, max(blk, spread))
-    out["cpu"] = sum(float(r["cpu_s_per_sweep"]) for r in rows) / len(rows)
+        sd = math.sqrt(sum((x - mean) ** 2 for x in xs) / (len(xs) - 1)) if len(xs) > 1 else float("nan")
+        out[m] = (mean, sd / math.sqrt(len(xs)), sd / abs(mean) if mean else float("nan"))
     return out
 
 
-def pct(x):
-    return f"{100 * x:+.1f} %"
+def pct(x, signed=True):
+    if not math.isfinite(x):
+        return "–"
+    return f"{100 * x:+.1f} %" if signed else f"{100 * x:.1f} %"
+
+
+def table(a):
+    with open(a.runs, newline="") as f:
+        runs = list(csv.DictReader(f))
+    speed = {}
+    if os.path.exists(a.speed):
+        with open(a.speed, newline="") as f:
+            for r in csv.DictReader(f):
+                speed[(r["scene"], int(r["nshell"]))] = int(r["instructions"]) / int(r["sweeps"])
+    scenes = sorted({r["scene"] for r in runs})
+    refn = a.ref_nshell
+    out = [f"Generated by scripts/scenes_table.py from validation/results/scenes_runs.csv and "
+           f"scenes_speed.csv. REF: nshell {refn} (N = {5 * refn * refn + 2}), cotangent; candidates "
+           f"the same scheme at smaller nshell. Base tolerance {100 * a.tol:.0f} %, widened to twice "
+           f"REF's seed scatter where that is larger.", ""]
+    # 1. every run
+    out += ["Every run (status from `trisurf analyze`: steady = its detector found a steady window for "
+            "⟨N⟩, λ₁², λ₂² and ℓ̄_p; sweeps counted after the discarded relaxation; window = first sweep "
+            "of the ⟨N⟩ window):", "",
+            "| scene | nshell | seed | relaxation | recorded sweeps | status | phase | ⟨N⟩ | largest share | "
+            "ℓ̄_p | λ₁²/N | window from | CPU s |",
+            "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in sorted(runs, key=lambda r: (r["scene"], -int(r["nshell"]), int(r["seed"]))):
+        rec = "–"
+        if r["sweeps"] != "nan":
+            rec = str(int(float(r["sweeps"])) - int(r["relax_sweeps"]))
+
+        def v(m, fmt):
+            x = float(r[m + "_mean"])
+            return "–" if not math.isfinite(x) else fmt.format(x, float(r[m + "_err"]))
+        win = r["mean_cluster_start"]
+        win = "–" if win in ("nan", "-1") else str(int(float(win)) - int(r["relax_sweeps"]))
+        out.append(f"| {r['scene']} | {r['nshell']} | {r['seed']} | {r['relax_sweeps']} | {rec} | "
+                   f"**{r['status']}** | {r['phase'] or '–'} | {v('mean_cluster', '{:.3f} ± {:.3f}')} | "
+                   f"{v('largest_share', '{:.3f} ± {:.3f}')} | {v('lbar_p', '{:.3f} ± {:.3f}')} | "
+                   f"{v('l1_per_n', '{:.4f} ± {:.4f}')} | {win} | {r['cpu_s']} |")
+    out.append("")
+    # 2. candidates against REF
+    summary = []
+    out += ["Each candidate against REF on the steady windows (mean over the steady seeds; deviation "
+            "(cand − REF)/REF ± its error from the seed scatter; the tolerance T of each measure in "
+            "brackets; ✓ pass, ✗ fail, ? open):", ""]
+    hdr = "| scene | nshell | steady seeds | " + " | ".join(lab for _, _, lab in TESTED) + \
+        " | verdict | speed-up (instructions) |"
+    out += [hdr, "|" + "---|" * (len(TESTED) + 5)]
+    for sc in scenes:
+        ref = point(group(runs, sc, refn))
+        nss = sorted({int(r["nshell"]) for r in runs if r["scene"] == sc}, reverse=True)
+        for ns in nss:
+            c = point(group(runs, sc, ns))
+            row = {"scene": sc, "nshell": ns, "vertices": 5 * ns * ns + 2, "seeds": c["all"],
+                   "steady_seeds": c["k"]}
+            cells, verdicts = [], []
+            for m, _, _ in TESTED:
+                rv, rse, rcv = ref[m]
+                cv_, cse, ccv = c[m]
+                row[m + "_mean"] = fnum(cv_)
+                row[m + "_se"] = fnum(cse)
+                row[m + "_seed_cv"] = fnum(ccv)
+                if ns == refn:
+                    cells.append(f"{fnum(cv_)} (scatter {pct(ccv, False)})")
+                    continue
+                tol = max(a.tol, 2 * rcv) if math.isfinite(rcv) else float("nan")
+                d = (cv_ - rv) / rv if rv else float("nan")
+                s = math.hypot(cse, rse) / abs(rv) if rv else float("nan")
+                if not (math.isfinite(d) and math.isfinite(s) and math.isfinite(tol)):
+                    ver = "open"
+                elif abs(d) + 2 * s <= tol:
+                    ver = "pass"
+                elif abs(d) - 2 * s > tol:
+                    ver = "fail"
+                else:
+                    ver = "open"
+                verdicts.append(ver)
+                row[m + "_dev"] = fnum(d)
+                row[m + "_dev_err"] = fnum(s)
+                row[m + "_tol"] = fnum(tol)
+                row[m + "_verdict"] = ver
+                mark = {"pass": "✓", "fail": "✗", "open": "?"}[ver]
+                cells.append(f"{pct(d)} ± {pct(s, False)} [{pct(tol, False)}] {mark}")
+            sp = float("nan")
+            if (sc, refn) in speed and (sc, ns) in speed:
+                sp = speed[(sc, refn)] / speed[(sc, ns)]
+            row["speedup_instructions"] = fnum(sp)
+            if ns == refn:
+                verdict = "REF"
+            elif c["k"] < MIN_SEEDS or ref["k"] < MIN_SEEDS:
+                verdict = f"not judged: {c['k']}/{ref['k']} steady seeds (cand/REF) < {MIN_SEEDS}"
+            elif "fail" in verdicts:
+                verdict = "rejected"
+            elif all(v == "pass" for v in verdicts):
+                verdict = "accepted"
+            else:
+                verdict = "open"
+            row["verdict"] = verdict
+            summary.append(row)
+            spc = f"{sp:.2f}" if math.isfinite(sp) else "–"
+            out.append(f"| {sc} | {ns} | {c['k']}/{c['all']} | " + " | ".join(cells) +
+                       f" | **{verdict}** | {spc} |")
+    out.append("")
+    if speed:
+        out += ["Instructions per sweep (callgrind, the scene's tape from its start, the first "
+                "sweeps with seed 1; validation/results/scenes_speed.csv):", "",
+                "| scene | " + " | ".join(f"nshell {n}" for n in sorted({k[1] for k in speed})) + " |",
+                "|---|" + "---|" * len({k[1] for k in speed})]
+        for sc in sorted({k[0] for k in speed}):
+            out.append(f"| {sc} | " + " | ".join(
+                f"{speed[(sc, n)] / 1e6:.2f} M" if (sc, n) in speed else "–"
+                for n in sorted({k[1] for k in speed})) + " |")
+        out.append("")
+    text = "\n".join(out)
+    heads = ["scene", "nshell", "vertices", "seeds", "steady_seeds"]
+    for m, _, _ in TESTED:
+        heads += [m + s for s in ["_mean", "_se", "_seed_cv", "_dev", "_dev_err", "_tol", "_verdict"]]
+    heads += ["verdict", "speedup_instructions"]
+    with open(a.summary, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=heads, lineterminator="\n", restval="")
+        w.writeheader()
+        w.writerows(summary)
+    with open(a.doc) as f:
+        doc = f.read()
+    i, j = doc.find(BEGIN), doc.find(END)
+    if i < 0 or j < i:
+        sys.exit(f"scenes_table: markers {BEGIN} / {END} not found in {a.doc}")
+    new = doc[:i + len(BEGIN)] + "\n" + text + doc[j:]
+    if new != doc:
+        with open(a.doc, "w") as f:
+            f.write(new)
 
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--csv", default=os.path.join(ROOT, "validation/results/scenes.csv"))
-    ap.add_argument("--summary", default=os.path.join(ROOT, "validation/results/scenes_summary.csv"))
-    ap.add_argument("--doc", default=os.path.join(ROOT, "docs/scenes.md"))
-    ap.add_argument("--tol", type=float, default=0.10)
-    ap.add_argument("--ref-nshell", type=int, default=30)
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    c = sub.add_parser("collect")
+    c.add_argument("--jobs", required=True)
+    c.add_argument("--work", required=True)
+    c.add_argument("--mcsweeps", type=int, required=True)
+    c.add_argument("--runs", required=True)
+    c.add_argument("--series", required=True)
+    t = sub.add_parser("table")
+    t.add_argument("--runs", default=os.path.join(ROOT, "validation/results/scenes_runs.csv"))
+    t.add_argument("--speed", default=os.path.join(ROOT, "validation/results/scenes_speed.csv"))
+    t.add_argument("--summary", default=os.path.join(ROOT, "validation/results/scenes_summary.csv"))
+    t.add_argument("--doc", default=os.path.join(ROOT, "docs/scenes.md"))
+    t.add_argument("--tol", type=float, default=0.10)
+    t.add_argument("--ref-nshell", type=int, default=15)
     a = ap.parse_args()
-    global REF
-    REF = (a.ref_nshell, "cotangent")
-    tol = a.tol
-    with open(a.csv, newline="") as f:
-        data = list(csv.DictReader(f))
-    groups = {}
-    for r in data:
-        groups.setdefault((r["tape"], int(r["nshell"]), r["scheme"]), []).append(r)
-    tapes = sorted({k[0] for k in groups})
-    summary, table, grid = [], [], []
-    cands_all = sorted({(k[1], k[2]) for k in groups if (k[1], k[2]) != REF},
-                       key=lambda c: (c[0], SCHEME_ORDER.get(c[1], 9)))
-    for tape in tapes:
-        if (tape,) + REF not in groups:
-            print(f"scenes_table: no REF rows for {tape}", file=sys.stderr)
-            continue
-        ref = point(groups[(tape,) + REF])
-        # the REF replicas against each other: the seed-to-seed scatter of the short protocol
-        rr = groups[(tape,) + REF]
-        ref_spread = max(abs(float(rr[0][m]) - float(rr[-1][m])) / abs(float(rr[0][m])) for m in TESTED) \
-            if len(rr) > 1 else float("nan")
-        cands = []
-        cells = []
-        for ns, sc in cands_all:
-            if (tape, ns, sc) not in groups:
-                cells.append("–")
-                continue
-            c = point(groups[(tape, ns, sc)])
-            row = {"tape": tape, "nshell": ns, "nv": c["nv"], "scheme": sc, "seeds": c["seeds"],
-                   "sweeps": c["sweeps"], "cpu_s_per_sweep": f"{c['cpu']:.4g}",
-                   "speedup": f"{ref['cpu'] / c['cpu']:.2f}"}
-            ok, firm = {}, {}
-            for m in TESTED:
-                rv, re = ref[m]
-                mv, me = c[m]
-                d = (mv - rv) / rv
-                s = math.hypot(me, re) / abs(rv)
-                ok[m] = abs(d) <= tol
-                firm[m] = abs(abs(d) - tol) > 2 * s
-                row[m + "_dev"] = f"{d:.4f}"
-                row[m + "_dev_err"] = f"{s:.4f}"
-                row[m + "_pass"] = "yes" if ok[m] else "no"
-                row[m + "_firm"] = "yes" if firm[m] else "no"
-            row["pass_shape"] = "yes" if all(ok[m] for m in SHAPE) else "no"
-            row["pass_clusters"] = "yes" if ok["mean_cluster"] else "no"
-            row["pass_all"] = "yes" if all(ok.values()) else "no"
-            row["firm_all"] = "yes" if all(firm.values()) else "no"
-            summary.append(row)
-            worst_shape = max(SHAPE, key=lambda m: abs(float(row[m + "_dev"])))
-            cands.append((ns, c["cpu"], sc, row, worst_shape))
-            mark = ("S" if row["pass_shape"] == "yes" else "s") + ("N" if row["pass_clusters"] == "yes" else "n")
-            if not all(firm.values()):
-                mark += "?"
-            cells.append(mark)
-        grid.append((tape, cells))
-
-        def choose(key):
-            ok = [x for x in cands if x[3][key] == "yes"]
-            return min(ok, key=lambda x: (x[0], x[1])) if ok else None
-
-        def describe(ch, measures):
-            if ch is None:
-                return ["none: REF only", "–", "1"]
-            ns, cpu, sc, row, _ = ch
-            w = max(measures, key=lambda m: abs(float(row[m + "_dev"])))
-            dev = f"{w} {pct(float(row[w + '_dev']))} ± {100 * float(row[w + '_dev_err']):.1f}"
-            weak = [m for m in measures if row[m + "_firm"] == "no"]
-            if weak:
-                dev += " (borderline: " + ", ".join(weak) + ")"
-            return [f"{ns}, {sc}", dev, row["speedup"]]
-
-        all_ch = describe(choose("pass_all"), TESTED)
-        cl_ch = describe(choose("pass_clusters"), ["mean_cluster"])
-        table.append([tape] + all_ch + cl_ch + [f"{100 * ref_spread:.1f} %",
-                                                 f"{ref['cpu'] * 1e3:.2f} ms"])
-
-    fields = ["tape", "nshell", "nv", "scheme", "seeds", "sweeps", "cpu_s_per_sweep", "speedup"]
-    for m in TESTED:
-        fields += [m + "_dev", m + "_dev_err", m + "_pass", m + "_firm"]
-    fields += ["pass_shape", "pass_clusters", "pass_all", "firm_all"]
-    with open(a.summary, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=fields, lineterminator="\n")
-        w.writeheader()
-        w.writerows(summary)
-
-    lines = [f"Tolerance {100 * tol:.0f} % of REF on each tested measure; "
-             f"{data[0]['sweeps']} sweeps, replicas per point: {len({r['seed'] for r in data if r['tape'] == tapes[0]})}"
-             f" (generated by scripts/scenes_table.py from validation/results/scenes.csv).", "",
-             "| scene | all measures: smallest nshell, scheme | worst deviation | speed-up "
-             "| ⟨N⟩ only: nshell, scheme | deviation | speed-up | REF seed scatter | REF CPU/sweep |",
-             "|---|---|---|---|---|---|---|---|---|"]
-    for t in table:
-        lines.append("| " + " | ".join(t) + " |")
-    lines += ["", "Every candidate (S/s: the shape measures l1, l2, l3 pass/fail; N/n: ⟨N⟩ passes/fails; "
-              "?: at least one verdict borderline, within 2 σ of the tolerance):", "",
-              "| scene | " + " | ".join(f"{ns} {SHORT.get(sc, sc)}" for ns, sc in cands_all) + " |",
-              "|---|" + "---|" * len(cands_all)]
-    for tape, cells in grid:
-        lines.append(f"| {tape} | " + " | ".join(cells) + " |")
-    lines += ["", "Per candidate over the scenes: mean deviation of l1 and of ⟨N⟩ from REF (their range in "
-              "brackets), scenes that pass the shape measures and ⟨N⟩, mean speed-up:", "",
-              "| nshell | scheme | l1 deviation | ⟨N⟩ deviation | pass shape | pass ⟨N⟩ | speed-up |",
-              "|---|---|---|---|---|---|---|"]
-    for ns, sc in cands_all:
-        rs = [r for r in summary if r["nshell"] == ns and r["scheme"] == sc]
-        if not rs:
-            continue
-        d1 = [float(r["l1_dev"]) for r in rs]
-        dn = [float(r["mean_cluster_dev"]) for r in rs]
-        sp = [float(r["speedup"]) for r in rs]
-        lines.append(f"| {ns} | {sc} | {pct(sum(d1) / len(d1))} [{pct(min(d1))}, {pct(max(d1))}] "
-                     f"| {pct(sum(dn) / len(dn))} [{pct(min(dn))}, {pct(max(dn))}] "
-                     f"| {sum(r['pass_shape'] == 'yes' for r in rs)}/{len(rs)} "
-                     f"| {sum(r['pass_clusters'] == 'yes' for r in rs)}/{len(rs)} | {sum(sp) / len(sp):.2f} |")
-    block = "\n".join(lines)
-    if os.path.exists(a.doc):
-        with open(a.doc) as f:
-            doc = f.read()
-        if BEGIN in doc and END in doc:
-            head, rest = doc.split(BEGIN, 1)
-            _, tail = rest.split(END, 1)
-            with open(a.doc, "w") as f:
-                f.write(head + BEGIN + "\n" + block + "\n" + END + tail)
-        else:
-            print(f"scenes_table: {a.doc} has no table markers; table on stdout", file=sys.stderr)
-            print(block)
-    else:
-        print(block)
+    collect(a) if a.cmd == "collect" else table(a)
 
 
 if __name__ == "__main__":

@@ -1,15 +1,18 @@
 #!/bin/sh
 # SPDX-License-Identifier: GPL-3.0-or-later
-# Regenerate validation/results/scenes.csv, validation/results/scenes_summary.csv and the table of
-# docs/scenes.md: every scene of examples/ at REF (nshell 30, cotangent) and at the candidate models
-# (nshell 10, 15, 20 x the three curvature schemes), 2 replicas each, for the fixed protocol of
-# docs/scenes.md. Everything runs under nice -n 10, at most JOBS (default 2) processes at once.
+# The scene table of docs/scenes.md, at steady state (issue 20): a reduced set of scenes of examples/
+# at REF (nshell 15, cotangent) and at smaller nshell with the same scheme, 3 seeds each, from
+# relaxed starts; every run is analysed by `trisurf analyze` (steady-state detector, docs/analysis.md)
+# and compared on its steady window. Everything runs under nice -n 19, at most JOBS (default 2)
+# processes at once.
 #
-#   validation/scenes.sh           full run (about 40 CPU-minutes: 20 min on 2 free cores, 29 min
-#                                  when the committed CSV was made with other work on the machine)
-#   validation/scenes.sh --quick   smoke test (REF nshell 10, candidates 5 and 8, 400 sweeps; about
-#                                  20 CPU-seconds); writes under $BUILD/scenes-quick/, docs untouched
-#   validation/scenes.sh --table   only redo the summary and the table from the committed CSV
+#   validation/scenes.sh           full run (about 20 CPU-minutes of simulation; writes
+#                                  validation/results/scenes_runs.csv, scenes_series.csv, then the table)
+#   validation/scenes.sh --speed   instruction counts (valgrind --tool=callgrind) of a fixed short run
+#                                  per nshell -> validation/results/scenes_speed.csv (about 2 CPU-minutes)
+#   validation/scenes.sh --quick   smoke test (nshell 6 and 4, a few thousand sweeps, under
+#                                  $BUILD/scenes-quick/; docs untouched)
+#   validation/scenes.sh --table   only redo scenes_summary.csv and the table from the committed CSV
 #
 # Environment: BUILD (build directory, default build-val), JOBS (default 2), PYTHON (default python3).
 set -eu
@@ -22,71 +25,88 @@ mode=full
 case "${1:-}" in
   --quick) mode=quick ;;
   --table) mode=table ;;
+  --speed) mode=speed ;;
   "") ;;
-  *) echo "usage: validation/scenes.sh [--quick | --table]" >&2; exit 2 ;;
+  *) echo "usage: validation/scenes.sh [--quick | --speed | --table]" >&2; exit 2 ;;
 esac
 
+# The protocol. Per nshell: relaxation iterations (inititer, not recorded, discarded) and recorded
+# iterations, each of MCSWEEPS sweeps; one snapshot per recorded iteration.
+SCENES="fig2-f1-w1 fig3e-pearling"
+SEEDS="1 2 3"
+MCSWEEPS=1000
+REFN=15
+# nshell:relax_iterations:recorded_iterations, longest first
+PLAN="15:100:300 12:60:240 10:50:200 8:40:160"
+SPEEDN="8 10 12 15 20 30"
+SPEEDSWEEPS=200
 if [ "$mode" = quick ]; then
   OUT=$ROOT/$BUILD/scenes-quick
-  SWEEPS=400 EVERY=10 REFN=10 CANDN="5 8"
+  MCSWEEPS=100 REFN=6 PLAN="6:5:30 4:5:30" SEEDS="1 2" SPEEDN="4 6" SPEEDSWEEPS=20
   DOC=$OUT/scenes.md
   mkdir -p "$OUT"
   printf '<!-- scenes-table begin -->\n<!-- scenes-table end -->\n' >"$DOC"
 else
   OUT=$ROOT/validation/results
-  SWEEPS=8000 EVERY=40 REFN=30 CANDN="10 15 20"
   DOC=$ROOT/docs/scenes.md
 fi
-BLOCKS=10
-REPLICAS=2
-CSV=$OUT/scenes.csv
+RUNS=$OUT/scenes_runs.csv
+SERIES=$OUT/scenes_series.csv
+SPEED=$OUT/scenes_speed.csv
 SUMMARY=$OUT/scenes_summary.csv
+table() {
+  "$PYTHON" scripts/scenes_table.py table --runs "$RUNS" --speed "$SPEED" --summary "$SUMMARY" \
+      --doc "$DOC" --ref-nshell "$REFN"
+}
+if [ "$mode" = table ]; then table; exit 0; fi
 
-if [ "$mode" = table ]; then
-  exec "$PYTHON" scripts/scenes_table.py --csv "$CSV" --summary "$SUMMARY" --doc "$DOC"
-fi
+nice -n 19 cmake -S . -B "$BUILD" -DTS_WERROR=ON >/dev/null
+nice -n 19 cmake --build "$BUILD" -j2 --target trisurf >/dev/null
+TS=$ROOT/$BUILD/trisurf
 
-nice -n 10 cmake -S . -B "$BUILD" -DTS_WERROR=ON >/dev/null
-nice -n 10 cmake --build "$BUILD" -j2 --target ts_validate >/dev/null
-TV=$ROOT/$BUILD/validation/ts_validate
-LOG=$ROOT/$BUILD/scenes-logs
-tmp=$OUT/.scenes
-rm -rf "$tmp"
-mkdir -p "$tmp" "$LOG"
-start=$(date +%s)
-
-# One job per (scene, nshell, scheme), both replicas in it; the longest (REF) first so that the two
-# lanes end together.
-jobs=$tmp/jobs
-: >"$jobs"
-for t in examples/*.tape; do echo "$t $REFN cotangent" >>"$jobs"; done
-for n in $(echo $CANDN | tr ' ' '\n' | sort -rn); do
-  for t in examples/*.tape; do
-    for s in julicher cotangent_mixed cotangent; do echo "$t $n $s" >>"$jobs"; done
-  done
-done
-export TV SWEEPS EVERY BLOCKS REPLICAS tmp
-echo "scenes.sh: $(wc -l <"$jobs") jobs of $REPLICAS replicas x $SWEEPS sweeps, $JOBS at a time"
-xargs -P "$JOBS" -L 1 sh -c '
-  name=$(basename "$0" .tape)
-  nice -n 10 "$TV" scene --tape "$0" --nshell "$1" --scheme "$2" --sweeps "$SWEEPS" --every "$EVERY" \
-      --blocks "$BLOCKS" --replicas "$REPLICAS" --out "$tmp/$name-$1-$2.csv" 2>"$tmp/$name-$1-$2.log"
-' <"$jobs"
-
-# Merge: scenes in name order, then nshell, then the scheme order of validation/schemes.c.
-first=1
-for t in examples/*.tape; do
-  name=$(basename "$t" .tape)
-  for n in $(echo "$REFN $CANDN" | tr ' ' '\n' | sort -n | uniq); do
-    for s in cotangent cotangent_mixed julicher; do
-      f=$tmp/$name-$n-$s.csv
-      [ -f "$f" ] || continue
-      if [ $first = 1 ]; then cat "$f"; first=0; else tail -n +2 "$f"; fi
+if [ "$mode" != full ]; then
+  # instruction counts: the same fixed run (the scene's tape from its start, SPEEDSWEEPS sweeps,
+  # seed 1) at each nshell; deterministic whatever the load
+  tmp=$OUT/.speed
+  rm -rf "$tmp"; mkdir -p "$tmp"
+  echo "scene,nshell,vertices,sweeps,instructions" >"$SPEED.tmp"
+  for sc in $SCENES; do
+    for n in $SPEEDN; do
+      d=$tmp/$sc-$n
+      nice -n 19 valgrind --tool=callgrind --callgrind-out-file="$d.cg" "$TS" --tape "examples/$sc.tape" \
+          -d "$d" -c "nshell=$n,mcsweeps=$SPEEDSWEEPS,iterations=1,inititer=0,random_seed=1,quiet=true" \
+          >/dev/null 2>"$d.log"
+      ir=$(sed -n 's/^summary: *//p' "$d.cg")
+      echo "$sc,$n,$((5 * n * n + 2)),$SPEEDSWEEPS,$ir" >>"$SPEED.tmp"
     done
   done
-done >"$CSV"
-cat "$tmp"/*.log >"$LOG/scenes-$mode.log"
-rm -rf "$tmp"
-"$PYTHON" scripts/scenes_table.py --csv "$CSV" --summary "$SUMMARY" --doc "$DOC" --ref-nshell "$REFN"
+  mv "$SPEED.tmp" "$SPEED"
+  rm -rf "$tmp"
+  [ "$mode" = speed ] && { table; exit 0; }
+fi
+
+WORK=$ROOT/$BUILD/scenes-runs
+[ "$mode" = quick ] && WORK=$OUT/runs
+mkdir -p "$WORK"
+jobs=$WORK/jobs
+: >"$jobs"
+for p in $PLAN; do
+  for sc in $SCENES; do
+    for s in $SEEDS; do echo "$sc $p $s" | tr ':' ' ' >>"$jobs"; done
+  done
+done
+export TS WORK MCSWEEPS
+start=$(date +%s)
+echo "scenes.sh: $(wc -l <"$jobs") runs, $JOBS at a time, under $WORK"
+xargs -P "$JOBS" -L 1 sh -c '
+  d=$WORK/$0-n$1-s$4
+  rm -rf "$d"
+  /usr/bin/time -f "%U %S" -o "$d.time" nice -n 19 "$TS" --tape "examples/$0.tape" -d "$d" \
+      -c "nshell=$1,mcsweeps=$MCSWEEPS,inititer=$2,iterations=$3,random_seed=$4,quiet=true" \
+      >"$d.log" 2>&1 && nice -n 19 "$TS" analyze "$d" >>"$d.log" 2>&1 || echo "scenes.sh: $d failed (see $d.log)" >&2
+' <"$jobs"
+"$PYTHON" scripts/scenes_table.py collect --jobs "$jobs" --work "$WORK" --mcsweeps "$MCSWEEPS" \
+    --runs "$RUNS" --series "$SERIES"
+table
 end=$(date +%s)
-echo "scenes.sh: done in $((end - start)) s; $CSV, $SUMMARY, table in $DOC"
+echo "scenes.sh: done in $((end - start)) s; $RUNS, $SERIES, $SUMMARY, table in $DOC"
