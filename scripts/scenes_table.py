@@ -55,25 +55,35 @@ def collect(a):
     with open(a.jobs) as f:
         for line in f:
             p = line.split()
-            if len(p) == 5:
-                jobs.append((p[0], int(p[1]), int(p[2]), int(p[3]), int(p[4])))
-    jobs.sort(key=lambda j: (j[0], -j[1], j[4]))
-    head = ["scene", "nshell", "vertices", "seed", "scheme", "relax_sweeps", "planned_sweeps", "sweeps",
-            "snapshots", "status", "phase", "cpu_s", "reason"]
+            if len(p) == 6:  # scene nshell relax recorded extension seed (validation/scenes.sh)
+                jobs.append((p[0], int(p[1]), int(p[2]), int(p[3]), int(p[4]), int(p[5])))
+    jobs.sort(key=lambda j: (j[0], -j[1], j[5]))
+    head = ["scene", "nshell", "vertices", "seed", "scheme", "relax_sweeps", "planned_sweeps", "extended",
+            "sweeps", "snapshots", "status", "phase", "cpu_s", "reason"]
     for m, _, _ in TESTED:
         head += [f"{m}_{s}" for s in STATS]
     rows, series = [], []
-    for scene, ns, relax, rec, seed in jobs:
+    for scene, ns, relax, rec, _, seed in jobs:
         d = os.path.join(a.work, f"{scene}-n{ns}-s{seed}")
         n = 5 * ns * ns + 2
+        planned = (relax + rec) * a.mcsweeps
+        try:
+            with open(d + ".plan") as f:
+                planned = int(f.read().split()[0])
+        except (OSError, ValueError, IndexError):
+            pass
         row = {"scene": scene, "nshell": ns, "vertices": n, "seed": seed, "scheme": "cotangent",
-               "relax_sweeps": relax * a.mcsweeps, "planned_sweeps": (relax + rec) * a.mcsweeps}
+               "relax_sweeps": relax * a.mcsweeps, "planned_sweeps": planned,
+               "extended": "yes" if planned > (relax + rec) * a.mcsweeps else "no"}
         cpu = float("nan")
         try:
             with open(d + ".time") as f:
-                u, s = f.read().split()[-2:]
-                cpu = float(u) + float(s)
-        except (OSError, ValueError):
+                parts = [ln.split() for ln in f]
+            vals = [float(p[0]) + float(p[1]) for p in parts
+                    if len(p) == 2 and all(x.replace(".", "", 1).isdigit() for x in p)]
+            if vals:
+                cpu = sum(vals)
+        except OSError:
             pass
         row["cpu_s"] = f"{cpu:.1f}"
         summ = os.path.join(d, "summary.csv")
@@ -91,6 +101,8 @@ def collect(a):
         row["sweeps"] = sm["sweeps"]
         row["snapshots"] = sm["snapshots"]
         row["status"] = "steady" if sm["steady"] == "1" else "unsteady"
+        if int(float(sm["sweeps"])) < planned:
+            row["status"] = "unfinished, " + row["status"]
         row["phase"] = sm["phase"]
         reason = js.get("reason") or ""
         row["reason"] = reason if isinstance(reason, str) else json.dumps(reason, sort_keys=True)
@@ -189,7 +201,7 @@ def table(a):
         win = r["mean_cluster_start"]
         win = "–" if win in ("nan", "-1") else str(int(float(win)) - int(r["relax_sweeps"]))
         out.append(f"| {r['scene']} | {r['nshell']} | {r['seed']} | {r['relax_sweeps']} | {rec} | "
-                   f"**{r['status']}** | {r['phase'] or '–'} | {v('mean_cluster', '{:.3f} ± {:.3f}')} | "
+                   f"**{r['status']}**{' (extended)' if r.get('extended') == 'yes' else ''} | {r['phase'] or '–'} | {v('mean_cluster', '{:.3f} ± {:.3f}')} | "
                    f"{v('largest_share', '{:.3f} ± {:.3f}')} | {v('lbar_p', '{:.3f} ± {:.3f}')} | "
                    f"{v('l1_per_n', '{:.4f} ± {:.4f}')} | {win} | {r['cpu_s']} |")
     out.append("")

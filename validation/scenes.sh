@@ -12,6 +12,8 @@
 #                                  per nshell -> validation/results/scenes_speed.csv (about 2 CPU-minutes)
 #   validation/scenes.sh --quick   smoke test (nshell 6 and 4, a few thousand sweeps, under
 #                                  $BUILD/scenes-quick/; docs untouched)
+#   validation/scenes.sh --continue  as the full run, but keep the runs already done under $BUILD/scenes-runs
+#                                  (first pass analysed: $d.plan and $d/summary.csv present)
 #   validation/scenes.sh --table   only redo scenes_summary.csv and the table from the committed CSV
 #
 # Environment: BUILD (build directory, default build-val), JOBS (default 2), PYTHON (default python3).
@@ -26,23 +28,26 @@ case "${1:-}" in
   --quick) mode=quick ;;
   --table) mode=table ;;
   --speed) mode=speed ;;
+  --continue) mode=continue ;;
   "") ;;
-  *) echo "usage: validation/scenes.sh [--quick | --speed | --table]" >&2; exit 2 ;;
+  *) echo "usage: validation/scenes.sh [--quick | --speed | --continue | --table]" >&2; exit 2 ;;
 esac
 
-# The protocol. Per nshell: relaxation iterations (inititer, not recorded, discarded) and recorded
-# iterations, each of MCSWEEPS sweeps; one snapshot per recorded iteration.
+# The protocol. Per nshell: relaxation iterations (inititer, not recorded, discarded), recorded
+# iterations, and the extension: a run that `trisurf analyze` does not call steady is continued
+# (docs/restart.md) by that many more recorded iterations and analysed again, once. Each iteration
+# is MCSWEEPS sweeps and writes one snapshot.
 SCENES="fig2-f1-w1 fig3e-pearling"
 SEEDS="1 2 3"
 MCSWEEPS=1000
 REFN=15
-# nshell:relax_iterations:recorded_iterations, longest first
-PLAN="15:100:300 12:60:240 10:50:200 8:40:160"
+# nshell:relax_iterations:recorded_iterations:extension_iterations, longest first
+PLAN="15:100:300:300 12:60:240:240 10:50:200:200 8:40:160:160"
 SPEEDN="8 10 12 15 20 30"
 SPEEDSWEEPS=200
 if [ "$mode" = quick ]; then
   OUT=$ROOT/$BUILD/scenes-quick
-  MCSWEEPS=100 REFN=6 PLAN="6:5:30 4:5:30" SEEDS="1 2" SPEEDN="4 6" SPEEDSWEEPS=20
+  MCSWEEPS=100 REFN=6 PLAN="6:5:30:20 4:5:30:20" SEEDS="1 2" SPEEDN="4 6" SPEEDSWEEPS=20
   DOC=$OUT/scenes.md
   mkdir -p "$OUT"
   printf '<!-- scenes-table begin -->\n<!-- scenes-table end -->\n' >"$DOC"
@@ -64,7 +69,7 @@ nice -n 19 cmake -S . -B "$BUILD" -DTS_WERROR=ON >/dev/null
 nice -n 19 cmake --build "$BUILD" -j2 --target trisurf >/dev/null
 TS=$ROOT/$BUILD/trisurf
 
-if [ "$mode" != full ]; then
+if [ "$mode" = quick ] || [ "$mode" = speed ]; then
   # instruction counts: the same fixed run (the scene's tape from its start, SPEEDSWEEPS sweeps,
   # seed 1) at each nshell; deterministic whatever the load
   tmp=$OUT/.speed
@@ -87,6 +92,7 @@ fi
 
 WORK=$ROOT/$BUILD/scenes-runs
 [ "$mode" = quick ] && WORK=$OUT/runs
+[ "$mode" = full ] && rm -rf "$WORK"
 mkdir -p "$WORK"
 jobs=$WORK/jobs
 : >"$jobs"
@@ -95,16 +101,33 @@ for p in $PLAN; do
     for s in $SEEDS; do echo "$sc $p $s" | tr ':' ' ' >>"$jobs"; done
   done
 done
-export TS WORK MCSWEEPS
+CONTINUE=0
+[ "$mode" = continue ] && CONTINUE=1
+export TS WORK MCSWEEPS CONTINUE
 start=$(date +%s)
+# one run: scene nshell relax recorded extension seed; $0 ... $5 below. The first pass runs `recorded`
+# iterations; with EXTEND=1 a run whose summary.csv says steady=0 continues to recorded + extension.
+run='
+  d=$WORK/$0-n$1-s$5
+  it=$3
+  if [ "$EXTEND" = 1 ]; then
+    [ -f "$d/summary.csv" ] || exit 0
+    [ "$(sed -n "2p" "$d/summary.csv" | cut -d, -f3)" = 0 ] || exit 0
+    it=$(($3 + $4))
+  else
+    [ "$CONTINUE" = 1 ] && [ -f "$d.plan" ] && [ -f "$d/summary.csv" ] && exit 0
+    rm -rf "$d" "$d.time" "$d.log"
+  fi
+  echo $((($2 + it) * MCSWEEPS)) >"$d.plan"
+  /usr/bin/time -a -f "%U %S" -o "$d.time" nice -n 19 "$TS" --tape "examples/$0.tape" -d "$d" \
+      -c "nshell=$1,mcsweeps=$MCSWEEPS,inititer=$2,iterations=$it,random_seed=$5,quiet=true" \
+      >>"$d.log" 2>&1 || echo "scenes.sh: $d stopped (see $d.log)" >&2
+  nice -n 19 "$TS" analyze "$d" >>"$d.log" 2>&1 || echo "scenes.sh: analyze $d failed (see $d.log)" >&2
+'
 echo "scenes.sh: $(wc -l <"$jobs") runs, $JOBS at a time, under $WORK"
-xargs -P "$JOBS" -L 1 sh -c '
-  d=$WORK/$0-n$1-s$4
-  rm -rf "$d"
-  /usr/bin/time -f "%U %S" -o "$d.time" nice -n 19 "$TS" --tape "examples/$0.tape" -d "$d" \
-      -c "nshell=$1,mcsweeps=$MCSWEEPS,inititer=$2,iterations=$3,random_seed=$4,quiet=true" \
-      >"$d.log" 2>&1 && nice -n 19 "$TS" analyze "$d" >>"$d.log" 2>&1 || echo "scenes.sh: $d failed (see $d.log)" >&2
-' <"$jobs"
+EXTEND=0 xargs -P "$JOBS" -L 1 sh -c "$run" <"$jobs"
+echo "scenes.sh: extending the runs that are not steady"
+EXTEND=1 xargs -P "$JOBS" -L 1 sh -c "$run" <"$jobs"
 "$PYTHON" scripts/scenes_table.py collect --jobs "$jobs" --work "$WORK" --mcsweeps "$MCSWEEPS" \
     --runs "$RUNS" --series "$SERIES"
 table
