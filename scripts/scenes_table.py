@@ -147,9 +147,13 @@ def group(runs, scene, ns):
     return [r for r in runs if r["scene"] == scene and int(r["nshell"]) == ns]
 
 
-def point(rs):
-    """Seed average over the steady runs: mean, standard error, relative seed scatter (cv)."""
-    st = [r for r in rs if r["status"] == "steady"]
+def point(rs, steady_only=True):
+    """Seed average over the steady runs (or over every run with a window): mean, standard error,
+    relative seed scatter (cv)."""
+    if steady_only:
+        st = [r for r in rs if r["status"] == "steady"]
+    else:
+        st = [r for r in rs if math.isfinite(float(r["mean_cluster_mean"]))]
     out = {"k": len(st), "all": len(rs)}
     for m, _, _ in TESTED:
         xs = [float(r[m + "_mean"]) for r in st]
@@ -167,6 +171,72 @@ def pct(x, signed=True):
     if not math.isfinite(x):
         return "–"
     return f"{100 * x:+.1f} %" if signed else f"{100 * x:.1f} %"
+
+
+def compare(a, runs, scenes, speed, steady_only, out, summary):
+    refn = a.ref_nshell
+    basis = "steady" if steady_only else "provisional"
+    seeds_lab = "steady seeds" if steady_only else "seeds with a window"
+    hdr = "| scene | nshell | " + seeds_lab + " | " + " | ".join(lab for _, _, lab in TESTED) + \
+        " | verdict | speed-up (instructions) |"
+    out += [hdr, "|" + "---|" * (len(TESTED) + 5)]
+    for sc in scenes:
+        ref = point(group(runs, sc, refn), steady_only)
+        nss = sorted({int(r["nshell"]) for r in runs if r["scene"] == sc}, reverse=True)
+        for ns in nss:
+            c = point(group(runs, sc, ns), steady_only)
+            row = {"basis": basis, "scene": sc, "nshell": ns, "vertices": 5 * ns * ns + 2, "seeds": c["all"],
+                   "steady_seeds": c["k"]}
+            cells, verdicts = [], []
+            for m, _, _ in TESTED:
+                rv, rse, rcv = ref[m]
+                cv_, cse, ccv = c[m]
+                row[m + "_mean"] = fnum(cv_)
+                row[m + "_se"] = fnum(cse)
+                row[m + "_seed_cv"] = fnum(ccv)
+                if ns == refn:
+                    cells.append(f"{fnum(cv_)} (scatter {pct(ccv, False)})")
+                    continue
+                tol = max(a.tol, 2 * rcv) if math.isfinite(rcv) else float("nan")
+                d = (cv_ - rv) / rv if rv else float("nan")
+                s = math.hypot(cse, rse) / abs(rv) if rv else float("nan")
+                if not (math.isfinite(d) and math.isfinite(s) and math.isfinite(tol)):
+                    ver = "open"
+                elif abs(d) + 2 * s <= tol:
+                    ver = "pass"
+                elif abs(d) - 2 * s > tol:
+                    ver = "fail"
+                else:
+                    ver = "open"
+                verdicts.append(ver)
+                row[m + "_dev"] = fnum(d)
+                row[m + "_dev_err"] = fnum(s)
+                row[m + "_tol"] = fnum(tol)
+                row[m + "_verdict"] = ver
+                mark = {"pass": "✓", "fail": "✗", "open": "?"}[ver]
+                cells.append(f"{pct(d)} ± {pct(s, False)} [{pct(tol, False)}] {mark}")
+            sp = float("nan")
+            if (sc, refn) in speed and (sc, ns) in speed:
+                sp = speed[(sc, refn)] / speed[(sc, ns)]
+            row["speedup_instructions"] = fnum(sp)
+            if ns == refn:
+                verdict = "REF"
+            elif c["k"] < MIN_SEEDS or ref["k"] < MIN_SEEDS:
+                verdict = f"not judged: {c['k']}/{ref['k']} seeds (cand/REF) < {MIN_SEEDS}"
+            elif "fail" in verdicts:
+                verdict = "rejected"
+            elif all(v == "pass" for v in verdicts):
+                verdict = "accepted"
+            else:
+                verdict = "open"
+            if not steady_only and verdict != "REF":
+                verdict = "provisional: " + verdict
+            row["verdict"] = verdict
+            summary.append(row)
+            spc = f"{sp:.2f}" if math.isfinite(sp) else "–"
+            out.append(f"| {sc} | {ns} | {c['k']}/{c['all']} | " + " | ".join(cells) +
+                       f" | **{verdict}** | {spc} |")
+    out.append("")
 
 
 def table(a):
@@ -205,69 +275,15 @@ def table(a):
                    f"{v('largest_share', '{:.3f} ± {:.3f}')} | {v('lbar_p', '{:.3f} ± {:.3f}')} | "
                    f"{v('l1_per_n', '{:.4f} ± {:.4f}')} | {win} | {r['cpu_s']} |")
     out.append("")
-    # 2. candidates against REF
+    # 2. candidates against REF: on the steady windows (the verdict), then on every run's window
     summary = []
     out += ["Each candidate against REF on the steady windows (mean over the steady seeds; deviation "
             "(cand − REF)/REF ± its error from the seed scatter; the tolerance T of each measure in "
             "brackets; ✓ pass, ✗ fail, ? open):", ""]
-    hdr = "| scene | nshell | steady seeds | " + " | ".join(lab for _, _, lab in TESTED) + \
-        " | verdict | speed-up (instructions) |"
-    out += [hdr, "|" + "---|" * (len(TESTED) + 5)]
-    for sc in scenes:
-        ref = point(group(runs, sc, refn))
-        nss = sorted({int(r["nshell"]) for r in runs if r["scene"] == sc}, reverse=True)
-        for ns in nss:
-            c = point(group(runs, sc, ns))
-            row = {"scene": sc, "nshell": ns, "vertices": 5 * ns * ns + 2, "seeds": c["all"],
-                   "steady_seeds": c["k"]}
-            cells, verdicts = [], []
-            for m, _, _ in TESTED:
-                rv, rse, rcv = ref[m]
-                cv_, cse, ccv = c[m]
-                row[m + "_mean"] = fnum(cv_)
-                row[m + "_se"] = fnum(cse)
-                row[m + "_seed_cv"] = fnum(ccv)
-                if ns == refn:
-                    cells.append(f"{fnum(cv_)} (scatter {pct(ccv, False)})")
-                    continue
-                tol = max(a.tol, 2 * rcv) if math.isfinite(rcv) else float("nan")
-                d = (cv_ - rv) / rv if rv else float("nan")
-                s = math.hypot(cse, rse) / abs(rv) if rv else float("nan")
-                if not (math.isfinite(d) and math.isfinite(s) and math.isfinite(tol)):
-                    ver = "open"
-                elif abs(d) + 2 * s <= tol:
-                    ver = "pass"
-                elif abs(d) - 2 * s > tol:
-                    ver = "fail"
-                else:
-                    ver = "open"
-                verdicts.append(ver)
-                row[m + "_dev"] = fnum(d)
-                row[m + "_dev_err"] = fnum(s)
-                row[m + "_tol"] = fnum(tol)
-                row[m + "_verdict"] = ver
-                mark = {"pass": "✓", "fail": "✗", "open": "?"}[ver]
-                cells.append(f"{pct(d)} ± {pct(s, False)} [{pct(tol, False)}] {mark}")
-            sp = float("nan")
-            if (sc, refn) in speed and (sc, ns) in speed:
-                sp = speed[(sc, refn)] / speed[(sc, ns)]
-            row["speedup_instructions"] = fnum(sp)
-            if ns == refn:
-                verdict = "REF"
-            elif c["k"] < MIN_SEEDS or ref["k"] < MIN_SEEDS:
-                verdict = f"not judged: {c['k']}/{ref['k']} steady seeds (cand/REF) < {MIN_SEEDS}"
-            elif "fail" in verdicts:
-                verdict = "rejected"
-            elif all(v == "pass" for v in verdicts):
-                verdict = "accepted"
-            else:
-                verdict = "open"
-            row["verdict"] = verdict
-            summary.append(row)
-            spc = f"{sp:.2f}" if math.isfinite(sp) else "–"
-            out.append(f"| {sc} | {ns} | {c['k']}/{c['all']} | " + " | ".join(cells) +
-                       f" | **{verdict}** | {spc} |")
-    out.append("")
+    compare(a, runs, scenes, speed, True, out, summary)
+    out += ["Provisional, not a verdict: the same comparison on the detector's window of every run "
+            "that has one, steady or not (an unsteady run's window may still hold a transient):", ""]
+    compare(a, runs, scenes, speed, False, out, summary)
     if speed:
         out += ["Instructions per sweep (callgrind, the scene's tape from its start, the first "
                 "sweeps with seed 1; validation/results/scenes_speed.csv):", "",
@@ -279,7 +295,7 @@ def table(a):
                 for n in sorted({k[1] for k in speed})) + " |")
         out.append("")
     text = "\n".join(out)
-    heads = ["scene", "nshell", "vertices", "seeds", "steady_seeds"]
+    heads = ["basis", "scene", "nshell", "vertices", "seeds", "steady_seeds"]
     for m, _, _ in TESTED:
         heads += [m + s for s in ["_mean", "_se", "_seed_cv", "_dev", "_dev_err", "_tol", "_verdict"]]
     heads += ["verdict", "speedup_instructions"]

@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # scripts/scenes_table.py (docs/scenes.md): the verdicts of a synthetic set of runs whose answers are
 # worked out by hand, the exclusion of unsteady runs, the seed-scatter tolerance, the instruction-count
-# speed-up, and a table that is the same bytes when made twice.
+# speed-up, the provisional (unsteady-included) comparison labelled as such, and a table that is the same bytes when made twice.
 # Called as: sh scenes_table.sh TRISURF_EXE TESTS_DIR PROJECT_DIR
 set -eu
 PROJECT=$3
@@ -62,7 +62,9 @@ head -1 "$T/doc.md" | grep -qx before && tail -1 "$T/doc.md" | grep -qx after ||
 ! grep -q '^old$' "$T/doc.md" || { echo "FAIL: old table kept"; exit 1; }
 python3 - "$T/summary.csv" <<'PY'
 import csv, sys
-rows = {int(r["nshell"]): r for r in csv.DictReader(open(sys.argv[1]))}
+allrows = list(csv.DictReader(open(sys.argv[1])))
+rows = {int(r["nshell"]): r for r in allrows if r["basis"] == "steady"}
+prov = {int(r["nshell"]): r for r in allrows if r["basis"] == "provisional"}
 fail = []
 def want(ns, key, val, tol=None):
     got = rows[ns][key]
@@ -85,6 +87,11 @@ want(8, "verdict", "rejected")
 want(6, "steady_seeds", "2")
 if not rows[6]["verdict"].startswith("not judged"):
     fail.append(f"nshell 6 verdict: {rows[6]['verdict']}, expected not judged")
+# provisional basis: every run with a window, so nshell 10 includes the unsteady <N> = 100
+if abs(float(prov[10]["mean_cluster_mean"]) - (3 * 11 + 100) / 4) > 1e-9 or prov[10]["steady_seeds"] != "4":
+    fail.append(f"provisional nshell 10 mean {prov[10]['mean_cluster_mean']}, expected 33.25 over 4 runs")
+if not prov[10]["verdict"].startswith("provisional"):
+    fail.append(f"provisional verdict not labelled: {prov[10]['verdict']}")
 if fail:
     print("FAIL:\n" + "\n".join(fail)); sys.exit(1)
 print("scenes_table: verdicts, tolerance, errors, speed-up and reproducibility as worked out by hand")
