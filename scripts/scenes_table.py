@@ -239,6 +239,64 @@ def compare(a, runs, scenes, speed, steady_only, out, summary):
     out.append("")
 
 
+def matched(a, runs, scenes, out):
+    """The tested measures averaged over one common range of sweeps (the last 100 000 sweeps that every
+    run has recorded), per seed, then over seeds: a view that separates a size effect from a run that
+    is simply further along in time. Not a verdict."""
+    if not os.path.exists(a.series):
+        return
+    with open(a.series, newline="") as f:
+        ser = list(csv.DictReader(f))
+    last, first = {}, {}
+    for r in ser:
+        k = (r["scene"], int(r["nshell"]), int(r["seed"]))
+        sw = int(float(r["sweeps"]))
+        last[k] = max(last.get(k, sw), sw)
+        first[k] = min(first.get(k, sw), sw)
+    if not last:
+        return
+    w1 = min(last.values())
+    w0 = max(max(first.values()), w1 - a.matched_sweeps)
+    vals = {}
+    for r in ser:
+        sw = int(float(r["sweeps"]))
+        if w0 <= sw <= w1:
+            k = (r["scene"], int(r["nshell"]), int(r["seed"]))
+            vals.setdefault(k, []).append(r)
+    ms = [t for t in TESTED if t[0] in ("mean_cluster", "lbar_p", "l1_per_n")]
+    out += [f"Matched sweeps, not a verdict: each run's measures averaged over the same sweeps "
+            f"{w0}–{w1} (counted from the start, relaxation included), then over the seeds "
+            f"(± seed standard error); deviation from REF in brackets:", "",
+            "| scene | nshell | seeds | " + " | ".join(lab for _, _, lab in ms) + " |",
+            "|" + "---|" * (len(ms) + 3)]
+    for sc in scenes:
+        nss = sorted({k[1] for k in vals if k[0] == sc}, reverse=True)
+        pts = {}
+        for ns in nss:
+            per = [vals[k] for k in sorted(vals) if k[0] == sc and k[1] == ns]
+            pt = {}
+            for m, _, _ in ms:
+                xs = [sum(float(r[m]) for r in rs) / len(rs) for rs in per]
+                xs = [x for x in xs if math.isfinite(x)]
+                mean = sum(xs) / len(xs) if xs else float("nan")
+                se = math.sqrt(sum((x - mean) ** 2 for x in xs) / (len(xs) - 1) / len(xs)) \
+                    if len(xs) > 1 else float("nan")
+                pt[m] = (mean, se)
+            pts[ns] = (len(per), pt)
+        for ns in nss:
+            k, pt = pts[ns]
+            cells = []
+            for m, _, _ in ms:
+                mean, se = pt[m]
+                c = f"{mean:.4g} ± {se:.2g}"
+                if ns != a.ref_nshell and a.ref_nshell in pts:
+                    rv = pts[a.ref_nshell][1][m][0]
+                    c += f" ({pct((mean - rv) / rv)})"
+                cells.append(c)
+            out.append(f"| {sc} | {ns} | {k} | " + " | ".join(cells) + " |")
+    out.append("")
+
+
 def table(a):
     with open(a.runs, newline="") as f:
         runs = list(csv.DictReader(f))
@@ -284,6 +342,7 @@ def table(a):
     out += ["Provisional, not a verdict: the same comparison on the detector's window of every run "
             "that has one, steady or not (an unsteady run's window may still hold a transient):", ""]
     compare(a, runs, scenes, speed, False, out, summary)
+    matched(a, runs, scenes, out)
     if speed:
         out += ["Instructions per sweep (callgrind, the scene's tape from its start, the first "
                 "sweeps with seed 1; validation/results/scenes_speed.csv):", "",
@@ -328,6 +387,8 @@ def main():
     t.add_argument("--speed", default=os.path.join(ROOT, "validation/results/scenes_speed.csv"))
     t.add_argument("--summary", default=os.path.join(ROOT, "validation/results/scenes_summary.csv"))
     t.add_argument("--doc", default=os.path.join(ROOT, "docs/scenes.md"))
+    t.add_argument("--series", default=os.path.join(ROOT, "validation/results/scenes_series.csv"))
+    t.add_argument("--matched-sweeps", type=int, default=100000)
     t.add_argument("--tol", type=float, default=0.10)
     t.add_argument("--ref-nshell", type=int, default=15)
     a = ap.parse_args()

@@ -52,7 +52,7 @@ with open(t + "/speed.csv", "w") as f:
 with open(t + "/doc.md", "w") as f:
     f.write("before\n<!-- scenes-table begin -->\nold\n<!-- scenes-table end -->\nafter\n")
 PY
-py() { python3 "$PROJECT/scripts/scenes_table.py" table --runs "$T/runs.csv" --speed "$T/speed.csv" \
+py() { python3 "$PROJECT/scripts/scenes_table.py" table --runs "$T/runs.csv" --speed "$T/speed.csv" --series "$T/none.csv" \
     --summary "$T/summary.csv" --doc "$T/doc.md" --ref-nshell 15; }
 py
 cp "$T/doc.md" "$T/doc1.md"; cp "$T/summary.csv" "$T/summary1.csv"
