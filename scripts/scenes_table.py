@@ -148,22 +148,26 @@ def group(runs, scene, ns):
 
 
 def point(rs, steady_only=True):
-    """Seed average over the steady runs (or over every run with a window): mean, standard error,
-    relative seed scatter (cv)."""
-    if steady_only:
-        st = [r for r in rs if r["status"] == "steady"]
-    else:
-        st = [r for r in rs if math.isfinite(float(r["mean_cluster_mean"]))]
-    out = {"k": len(st), "all": len(rs)}
+    """Seed average of each measure: mean, standard error, relative seed scatter (cv), and k, the
+    seeds it rests on. steady_only: per measure, the finished runs whose detector called that measure
+    steady (its own `steady` in summary.json); else every run with a finite window mean."""
+    out = {"k": sum(1 for r in rs if r["status"] == "steady"), "all": len(rs)}
     for m, _, _ in TESTED:
+        if steady_only:
+            st = [r for r in rs if r[m + "_steady"] == "1" and not r["status"].startswith("unfinished")]
+        else:
+            st = list(rs)
         xs = [float(r[m + "_mean"]) for r in st]
         xs = [x for x in xs if math.isfinite(x)]
+        out[m + "_k"] = len(xs)
         if not xs:
             out[m] = (float("nan"), float("nan"), float("nan"))
             continue
         mean = sum(xs) / len(xs)
         sd = math.sqrt(sum((x - mean) ** 2 for x in xs) / (len(xs) - 1)) if len(xs) > 1 else float("nan")
         out[m] = (mean, sd / math.sqrt(len(xs)), sd / abs(mean) if mean else float("nan"))
+    if not steady_only:
+        out["k"] = max(out[m + "_k"] for m, _, _ in TESTED)
     return out
 
 
@@ -176,7 +180,7 @@ def pct(x, signed=True):
 def compare(a, runs, scenes, speed, steady_only, out, summary):
     refn = a.ref_nshell
     basis = "steady" if steady_only else "provisional"
-    seeds_lab = "steady seeds" if steady_only else "seeds with a window"
+    seeds_lab = "steady runs" if steady_only else "runs with a window"
     hdr = "| scene | nshell | " + seeds_lab + " | " + " | ".join(lab for _, _, lab in TESTED) + \
         " | verdict | speed-up (instructions) |"
     out += [hdr, "|" + "---|" * (len(TESTED) + 5)]
@@ -194,8 +198,15 @@ def compare(a, runs, scenes, speed, steady_only, out, summary):
                 row[m + "_mean"] = fnum(cv_)
                 row[m + "_se"] = fnum(cse)
                 row[m + "_seed_cv"] = fnum(ccv)
+                row[m + "_k"] = c[m + "_k"]
+                kk = f" ({c[m + '_k']}/{c['all']})" if steady_only else ""
                 if ns == refn:
-                    cells.append(f"{fnum(cv_)} (scatter {pct(ccv, False)})")
+                    cells.append(f"{fnum(cv_)} (scatter {pct(ccv, False)}){kk}")
+                    continue
+                if c[m + "_k"] < MIN_SEEDS or ref[m + "_k"] < MIN_SEEDS:
+                    verdicts.append("not judged")
+                    row[m + "_verdict"] = "not judged"
+                    cells.append(f"not judged ({c[m + '_k']}/{ref[m + '_k']} seeds, cand/REF)")
                     continue
                 tol = max(a.tol, 2 * rcv) if math.isfinite(rcv) else float("nan")
                 d = (cv_ - rv) / rv if rv else float("nan")
@@ -214,17 +225,18 @@ def compare(a, runs, scenes, speed, steady_only, out, summary):
                 row[m + "_tol"] = fnum(tol)
                 row[m + "_verdict"] = ver
                 mark = {"pass": "✓", "fail": "✗", "open": "?"}[ver]
-                cells.append(f"{pct(d)} ± {pct(s, False)} [{pct(tol, False)}] {mark}")
+                cells.append(f"{pct(d)} ± {pct(s, False)} [{pct(tol, False)}] {mark}{kk}")
             sp = float("nan")
             if (sc, refn) in speed and (sc, ns) in speed:
                 sp = speed[(sc, refn)] / speed[(sc, ns)]
             row["speedup_instructions"] = fnum(sp)
+            nj = [m for (m, _, _), v in zip(TESTED, verdicts) if v == "not judged"]
             if ns == refn:
                 verdict = "REF"
-            elif c["k"] < MIN_SEEDS or ref["k"] < MIN_SEEDS:
-                verdict = f"not judged: {c['k']}/{ref['k']} seeds (cand/REF) < {MIN_SEEDS}"
             elif "fail" in verdicts:
                 verdict = "rejected"
+            elif nj:
+                verdict = "not judged: " + ", ".join(nj) + f" with < {MIN_SEEDS} steady seeds"
             elif all(v == "pass" for v in verdicts):
                 verdict = "accepted"
             else:
@@ -335,9 +347,11 @@ def table(a):
     out.append("")
     # 2. candidates against REF: on the steady windows (the verdict), then on every run's window
     summary = []
-    out += ["Each candidate against REF on the steady windows (mean over the steady seeds; deviation "
+    out += ["Each candidate against REF on the steady windows: per measure, the mean over the seeds "
+            "whose detector called that measure steady (their number in parentheses); deviation "
             "(cand − REF)/REF ± its error from the seed scatter; the tolerance T of each measure in "
-            "brackets; ✓ pass, ✗ fail, ? open):", ""]
+            f"brackets; ✓ pass, ✗ fail, ? open; a measure with fewer than {MIN_SEEDS} steady seeds of "
+            "the candidate or of REF is not judged:", ""]
     compare(a, runs, scenes, speed, True, out, summary)
     out += ["Provisional, not a verdict: the same comparison on the detector's window of every run "
             "that has one, steady or not (an unsteady run's window may still hold a transient):", ""]
@@ -356,7 +370,7 @@ def table(a):
     text = "\n".join(out)
     heads = ["basis", "scene", "nshell", "vertices", "seeds", "steady_seeds"]
     for m, _, _ in TESTED:
-        heads += [m + s for s in ["_mean", "_se", "_seed_cv", "_dev", "_dev_err", "_tol", "_verdict"]]
+        heads += [m + s for s in ["_k", "_mean", "_se", "_seed_cv", "_dev", "_dev_err", "_tol", "_verdict"]]
     heads += ["verdict", "speedup_instructions"]
     with open(a.summary, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=heads, lineterminator="\n", restval="")

@@ -17,6 +17,8 @@ trap 'rm -rf "$T"' EXIT
 # nshell 12: <N> 13, 13, 13: d = 2/11 = 0.1818, s = 0.0525 -> neither pass nor fail: open.
 # nshell 8:  <N> 20, 20, 20: d = 9/11 = 0.818, |d| - 2 s > 0.1818 -> fail: rejected.
 # nshell 6:  two steady seeds of three -> not judged.
+# nshell 9:  only <N> steady (20, 20, 20: fails) -> rejected although the rest is not judged.
+# nshell 7:  only <N> steady (11, 11, 11: passes) -> not judged (the other measures).
 # Instructions per sweep: REF 7.5e6, nshell 10 1.5e6 -> speed-up 5.
 python3 - "$T" <<'PY'
 import csv, sys
@@ -28,14 +30,14 @@ head = ["scene", "nshell", "vertices", "seed", "scheme", "relax_sweeps", "planne
 for m in meas:
     head += [f"{m}_{s}" for s in ["mean", "err", "tau", "neff", "start", "steady"]]
 rows = []
-def run(ns, seed, n, other, status="steady"):
+def run(ns, seed, n, other, status="steady", only=None):
     r = {"scene": "s", "nshell": ns, "vertices": 5 * ns * ns + 2, "seed": seed, "scheme": "cotangent",
          "relax_sweeps": 1000, "planned_sweeps": 5000, "sweeps": 5000, "snapshots": 40, "status": status,
          "phase": "buds", "cpu_s": "1.0", "reason": ""}
     for m in meas:
         v = n if m == "mean_cluster" else other
         r.update({f"{m}_mean": v, f"{m}_err": 0.1, f"{m}_tau": 1, f"{m}_neff": 40, f"{m}_start": 2000,
-                  f"{m}_steady": 1})
+                  f"{m}_steady": 1 if (status == "steady" and only is None) or m == only else 0})
     rows.append(r)
 for s, v in zip([1, 2, 3], [10, 11, 12]):
     run(15, s, v, v)
@@ -43,6 +45,8 @@ for s, v in zip([1, 2, 3], [10, 11, 12]):
     run(12, s, 13, v)
     run(8, s, 20, v)
     run(6, s, 11, v, "steady" if s < 3 else "unsteady")
+    run(9, s, 20, v, "unsteady", "mean_cluster")
+    run(7, s, 11, v, "unsteady", "mean_cluster")
 run(10, 4, 100, 100, "unsteady")
 with open(t + "/runs.csv", "w", newline="") as f:
     w = csv.DictWriter(f, fieldnames=head, lineterminator="\n")
@@ -85,6 +89,12 @@ want(12, "verdict", "open")
 want(8, "mean_cluster_verdict", "fail")
 want(8, "verdict", "rejected")
 want(6, "steady_seeds", "2")
+want(9, "verdict", "rejected")
+want(9, "mean_cluster_k", "3")
+want(9, "lbar_p_verdict", "not judged")
+want(7, "mean_cluster_verdict", "pass")
+if not rows[7]["verdict"].startswith("not judged: largest_share"):
+    fail.append(f"nshell 7 verdict: {rows[7]['verdict']}")
 if not rows[6]["verdict"].startswith("not judged"):
     fail.append(f"nshell 6 verdict: {rows[6]['verdict']}, expected not judged")
 # provisional basis: every run with a window, so nshell 10 includes the unsteady <N> = 100
