@@ -43,7 +43,7 @@ MCSWEEPS=1000
 REFN=15
 # nshell:relax_iterations:recorded_iterations:extension_iterations, longest first
 PLAN="15:100:300:300 12:60:240:240 10:50:200:200 8:40:160:160"
-SPEEDN="8 10 12 15 20 30"
+SPEEDN="8 10 12 15 30"
 SPEEDSWEEPS=200
 if [ "$mode" = quick ]; then
   OUT=$ROOT/$BUILD/scenes-quick
@@ -60,7 +60,7 @@ SERIES=$OUT/scenes_series.csv
 SPEED=$OUT/scenes_speed.csv
 SUMMARY=$OUT/scenes_summary.csv
 table() {
-  "$PYTHON" scripts/scenes_table.py table --runs "$RUNS" --speed "$SPEED" --summary "$SUMMARY" \
+  "$PYTHON" scripts/scenes_table.py table --runs "$RUNS" --speed "$SPEED" --series "$SERIES" --summary "$SUMMARY" \
       --doc "$DOC" --ref-nshell "$REFN"
 }
 if [ "$mode" = table ]; then table; exit 0; fi
