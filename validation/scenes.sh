@@ -6,7 +6,7 @@
 # and compared on its steady window. Everything runs under nice -n 19, at most JOBS (default 2)
 # processes at once.
 #
-#   validation/scenes.sh           full run (about 20 CPU-minutes of simulation; writes
+#   validation/scenes.sh           full run (about 40 CPU-minutes of simulation, 37 in the committed run; writes
 #                                  validation/results/scenes_runs.csv, scenes_series.csv, then the table)
 #   validation/scenes.sh --speed   instruction counts (valgrind --tool=callgrind) of a fixed short run
 #                                  per nshell -> validation/results/scenes_speed.csv (about 2 CPU-minutes)
