@@ -608,6 +608,23 @@ static int check_field_stars(rctx *c)
     return rc;
 }
 
+/* Whether the triangles m->tri run against the rings m->ring (inward convention: slot j of vertex a is
+ * the triangle (a, ring[j], ring[j+1])): a majority over every corner whose next vertex is in the ring. */
+static bool rings_say_outward(const ts_mesh *m)
+{
+    int64_t in = 0, out = 0;
+    for (int32_t t = 0; t < m->nt; t++)
+        for (int k = 0; k < 3; k++) {
+            const int32_t a = m->tri[t][k], b = m->tri[t][(k + 1) % 3], d = m->tri[t][(k + 2) % 3];
+            const int n = m->nn[a];
+            const int j = n >= 3 ? ts_mesh_ring_index(m, a, b) : -1;
+            if (j < 0) continue;
+            in += m->ring[a][(j + 1) % n] == d;
+            out += m->ring[a][(j + n - 1) % n] == d;
+        }
+    return out > in;
+}
+
 static int read_topology(rctx *c)
 {
     ts_mesh *m = &c->v->m;
@@ -624,7 +641,14 @@ static int read_topology(rctx *c)
     }
     c->omits = winding != NULL;
     free(winding);
-    const bool outward = triangle_volume(m) < 0.0;
+    /* Which way the triangles run: in our files (rings stored) by the rings, which follow the inward
+     * convention, a vote over every triangle corner; otherwise (the field's files, VTK re-saves) by the
+     * sign of the enclosed volume. The volume is no guide on a crumpled mesh whose triangles intersect:
+     * a run with dmax 10, stepsize 1 and xk0 0.01 wrote a snapshot whose outward triangles enclose a
+     * negative volume, and judged by it the restore refused the run's own snapshot. */
+    int rc = read_our_rings(c);
+    bool ours = rc == TS_RESTORE_OK;
+    const bool outward = ours ? rings_say_outward(m) : triangle_volume(m) < 0.0;
     if (outward) {
         for (int32_t t = 0; t < m->nt; t++) {
             int32_t s = m->tri[t][1];
@@ -636,8 +660,6 @@ static int read_topology(rctx *c)
         note(c, "the triangles were oriented %s%s; %s", outward ? "outwards" : "inwards",
              declared_out ? " although <trisurf winding=\"outward\"> says otherwise" : "",
              outward ? "reversed to the inward convention of reference-model.md §2.2" : "taken as they are");
-    int rc = read_our_rings(c);
-    bool ours = rc == TS_RESTORE_OK;
     if (rc == ABSENT) rc = read_field_rings(c);
     if (rc == ABSENT) {
         /* neither: rings and stars from the triangles; the bonds must be their edges */
