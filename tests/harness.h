@@ -6,6 +6,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 
 static int ts_test_failures;
 static int ts_test_checks;
@@ -41,6 +42,54 @@ static int ts_test_checks;
                     #a, ts_a_, #b, ts_b_);                                                \
         }                                                                                 \
     } while (0)
+
+/* Each test program's temporary folder (its set-up writes a mkdtemp template of at most
+ * TS_TEST_TMPDIR_LEN - 1 characters into ts_test_tmpdir() and calls mkdtemp on it), names inside it
+ * (ts_test_path: eight buffers in turn, so one statement may hold several), and a whole file read
+ * into memory. */
+#define TS_TEST_TMPDIR_LEN 64
+
+static inline char *ts_test_tmpdir(void)
+{
+    static char dir[TS_TEST_TMPDIR_LEN];
+    return dir;
+}
+
+static inline const char *ts_test_path(const char *name)
+{
+    static char buf[8][256];
+    static int k;
+    k = (k + 1) % 8;
+    snprintf(buf[k], sizeof buf[k], "%s/%s", ts_test_tmpdir(), name);
+    return buf[k];
+}
+
+/* The file at path as a NUL-terminated malloc'ed string (NULL if it cannot be read); its size in
+ * *len if len is not NULL. Reads to the end, so pipes work too. */
+static inline char *ts_test_slurp(const char *path, size_t *len)
+{
+    FILE *fp = fopen(path, "rb");
+    if (!fp) return NULL;
+    size_t cap = 1 << 16, n = 0, got;
+    char *buf = malloc(cap + 1);
+    while (buf && (got = fread(buf + n, 1, cap - n, fp)) > 0) {
+        n += got;
+        if (n == cap) {
+            char *b = realloc(buf, 2 * cap + 1);
+            if (!b) {
+                free(buf);
+                buf = NULL;
+                break;
+            }
+            buf = b;
+            cap *= 2;
+        }
+    }
+    fclose(fp);
+    if (buf) buf[n] = '\0';
+    if (len) *len = n;
+    return buf;
+}
 
 typedef void (*ts_test_fn)(void);
 

@@ -19,17 +19,6 @@
 #include "harness.h"
 #include "vtu.h"
 
-static char tmpdir[64];
-
-static const char *tmp_path(const char *name)
-{
-    static char buf[4][256];
-    static int k;
-    k = (k + 1) % 4;
-    snprintf(buf[k], sizeof buf[k], "%s/%s", tmpdir, name);
-    return buf[k];
-}
-
 static void write_file(const char *path, const char *text)
 {
     FILE *f = fopen(path, "w");
@@ -120,12 +109,12 @@ static void errors_on_bad_input(void)
 
     /* a missing tape: I/O, the message names the file */
     d = ts_sim_default_def();
-    const char *missing = tmp_path("no-such.tape");
+    const char *missing = ts_test_path("no-such.tape");
     d.tape_path = missing;
     expect_create(d, TS_ERR_IO, (const char *const[]){missing, NULL});
 
     /* an unknown key on line 3 and a value out of range on line 4: both named by file:line and key */
-    const char *bad = tmp_path("bad.tape");
+    const char *bad = ts_test_path("bad.tape");
     write_file(bad, "# a tape with two mistakes\nnshell=4\nnshel_typo=5\ndmax=0.5\n");
     char l3[300], l4[300];
     snprintf(l3, sizeof l3, "%s:3:", bad);
@@ -147,10 +136,10 @@ static void errors_on_bad_input(void)
 
     /* restart files: missing (I/O), not one (refused) */
     d = ts_sim_default_def();
-    const char *nodump = tmp_path("no-such.bin");
+    const char *nodump = ts_test_path("no-such.bin");
     d.restart_path = nodump;
     expect_create(d, TS_ERR_IO, (const char *const[]){nodump, NULL});
-    const char *junk = tmp_path("junk.bin");
+    const char *junk = ts_test_path("junk.bin");
     write_file(junk, "this is not a restart file, just text that is long enough to have a header\n");
     d.restart_path = junk;
     expect_create(d, TS_ERR_FORMAT, (const char *const[]){junk, NULL});
@@ -343,7 +332,7 @@ static void restart_continues_bit_for_bit(void)
 {
     ts_sim *a = make_sim(small_tape, NULL);
     if (!a) return;
-    const char *dump = tmp_path("api-dump.bin");
+    const char *dump = ts_test_path("api-dump.bin");
     CHECK(ts_sim_step(a, 10) == TS_OK);
     CHECK(ts_sim_write_restart(a, dump) == TS_OK);
     snap at10, a25, b10, b25;
@@ -410,7 +399,7 @@ static void copies_match_the_vtu(void)
     ts_sim *s = make_sim(small_tape, NULL);
     if (!s) return;
     CHECK(ts_sim_step(s, 12) == TS_OK);
-    const char *vtu = tmp_path("api.vtu");
+    const char *vtu = ts_test_path("api.vtu");
     CHECK(ts_sim_write_vtu(s, vtu) == TS_OK);
     ts_sim_info info;
     CHECK(ts_sim_get_info(s, &info, sizeof info) == TS_OK);
@@ -493,7 +482,7 @@ static void copies_match_the_vtu(void)
  * it, and a simulation of the same tape stepped 21 sweeps holds the same bits. */
 static void same_as_the_program(void)
 {
-    const char *tape = tmp_path("prog.tape"), *dir = tmp_path("prog-run");
+    const char *tape = ts_test_path("prog.tape"), *dir = ts_test_path("prog-run");
     write_file(tape, small_tape);
     char cmd[1024];
     snprintf(cmd, sizeof cmd, "'%s' --tape '%s' -d '%s' >/dev/null", TS_TRISURF_EXE, tape, dir);
@@ -523,7 +512,7 @@ static void same_as_the_program(void)
  * to the end of the tape (21 sweeps), reaching the bits of an API run of 21 sweeps. */
 static void program_continues_an_api_restart(void)
 {
-    const char *tape = tmp_path("cont.tape"), *dir = tmp_path("cont-run");
+    const char *tape = ts_test_path("cont.tape"), *dir = ts_test_path("cont-run");
     write_file(tape, small_tape);
     char cmd[1024], dump[512];
     snprintf(cmd, sizeof cmd, "mkdir -p '%s'", dir);
@@ -588,14 +577,14 @@ static void handles_in_parallel_threads(void)
 static void cleanup(void)
 {
     char cmd[128];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
-    if (system(cmd) != 0) fprintf(stderr, "cannot remove %s\n", tmpdir);
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", ts_test_tmpdir());
+    if (system(cmd) != 0) fprintf(stderr, "cannot remove %s\n", ts_test_tmpdir());
 }
 
 static void setup(void)
 {
-    snprintf(tmpdir, sizeof tmpdir, "/tmp/ts_test_api_XXXXXX");
-    if (!mkdtemp(tmpdir)) {
+    snprintf(ts_test_tmpdir(), TS_TEST_TMPDIR_LEN, "/tmp/ts_test_api_XXXXXX");
+    if (!mkdtemp(ts_test_tmpdir())) {
         perror("mkdtemp");
         exit(1);
     }

@@ -23,31 +23,6 @@
 #define FIELD_DIR TS_TEST_DATA "/field-vtu"
 #define FIELD_VTU FIELD_DIR "/nshell4-cmc12.vtu"
 
-static char tmpdir[64];
-
-static const char *tmp_path(const char *name)
-{
-    static char buf[8][256];
-    static int k;
-    k = (k + 1) % 8;
-    snprintf(buf[k], sizeof buf[k], "%s/%s", tmpdir, name);
-    return buf[k];
-}
-
-static char *slurp(const char *path)
-{
-    FILE *fp = fopen(path, "rb");
-    if (!fp) return NULL;
-    fseek(fp, 0, SEEK_END);
-    long n = ftell(fp);
-    fseek(fp, 0, SEEK_SET);
-    char *s = malloc((size_t)n + 1);
-    if (s && fread(s, 1, (size_t)n, fp) != (size_t)n) n = 0;
-    if (s) s[n] = 0;
-    fclose(fp);
-    return s;
-}
-
 /* Split line (modified) at commas into f[0..max); returns the count. */
 static int split(char *line, char **f, int max)
 {
@@ -66,7 +41,7 @@ static int split(char *line, char **f, int max)
 /* The value of column name in data row row (1 = first after the header) of a CSV file. */
 static double csv_value(const char *path, const char *name, int row)
 {
-    char *text = slurp(path);
+    char *text = ts_test_slurp(path, NULL);
     if (!text) return NAN;
     char *save = NULL, *line = strtok_r(text, "\n", &save);
     char *hdr[128], *f[128];
@@ -97,7 +72,7 @@ static int analyse(const char *outdir, const char *vtu)
 
 static void test_field_numbers(void)
 {
-    const char *out = tmp_path("field");
+    const char *out = ts_test_path("field");
     CHECK(analyse(out, FIELD_VTU) == TS_ANALYSIS_OK);
     char a[256];
     snprintf(a, sizeof a, "%s/analysis.csv", out);
@@ -119,7 +94,7 @@ static void test_field_numbers(void)
  * numbers within rel. Returns the number of differences (header and row counts included). */
 static int compare_csv(const char *p1, const char *p2, int skip, double rel)
 {
-    char *t1 = slurp(p1), *t2 = slurp(p2);
+    char *t1 = ts_test_slurp(p1, NULL), *t2 = ts_test_slurp(p2, NULL);
     if (!t1 || !t2) {
         free(t1);
         free(t2);
@@ -165,13 +140,13 @@ static void test_field_equals_ours(void)
     CHECK(ts_tape_load_text("field tape", tape_text, NULL, &tape, NULL) == 0);
     ts_vesicle v;
     CHECK(ts_restore_vtu(FIELD_VTU, &tape.p, &v, NULL, NULL) == TS_RESTORE_OK);
-    const char *ours = tmp_path("timestep_000001.vtu");
+    const char *ours = ts_test_path("timestep_000001.vtu");
     CHECK(ts_vtu_write(ours, &v, tape_text, 3, 1, stderr) == 0);
     ts_vesicle_free(&v);
     ts_tape_clear(&tape);
     free(tape_text);
 
-    const char *d1 = tmp_path("a_field"), *d2 = tmp_path("a_ours");
+    const char *d1 = ts_test_path("a_field"), *d2 = ts_test_path("a_ours");
     CHECK(analyse(d1, FIELD_VTU) == TS_ANALYSIS_OK);
     CHECK(analyse(d2, ours) == TS_ANALYSIS_OK);
     char p1[256], p2[256];
@@ -200,7 +175,7 @@ static void write_file(const char *path, const char *text)
 
 static void test_statistics_check(void)
 {
-    const char *p = tmp_path("statistics.csv");
+    const char *p = ts_test_path("statistics.csv");
     write_file(p, "Epoch,OuterLoop,Volume\n1,0,2.5\n1,1,2.6\n");
     CHECK(ts_analysis_check_statistics(p, NULL) == TS_ANALYSIS_OK);
     write_file(p, "Epoch,OuterLoop,Volume\n1,0,2.5\n1,1,2.");
@@ -215,15 +190,15 @@ static void test_statistics_check(void)
     write_file(p, "Epoch,OuterLoop,\n1,0,\n");
     CHECK(ts_analysis_check_statistics(p, NULL) == TS_ANALYSIS_OK);
     CHECK(ts_analysis_check_statistics(FIELD_DIR "/nshell4-cmc12.statistics.csv", NULL) == TS_ANALYSIS_OK);
-    CHECK(ts_analysis_check_statistics(tmp_path("absent.csv"), NULL) == TS_ANALYSIS_EIO);
+    CHECK(ts_analysis_check_statistics(ts_test_path("absent.csv"), NULL) == TS_ANALYSIS_EIO);
 }
 
 /* A refused second snapshot: the first one's rows are not left anywhere. */
 static void test_nothing_left(void)
 {
-    const char *out = tmp_path("fail");
+    const char *out = ts_test_path("fail");
     mkdir(out, 0755);
-    const char *bad = tmp_path("bad.vtu");
+    const char *bad = ts_test_path("bad.vtu");
     write_file(bad, "<VTKFile type=\"UnstructuredGrid\"><UnstructuredGrid/></VTKFile>\n");
     ts_analysis *a = NULL;
     CHECK(ts_analysis_begin(&a, out, NULL) == 0);
@@ -242,14 +217,14 @@ static void test_nothing_left(void)
 static void cleanup(void)
 {
     char cmd[128];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
-    if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", tmpdir);
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", ts_test_tmpdir());
+    if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", ts_test_tmpdir());
 }
 
 static void test_setup(void)
 {
-    snprintf(tmpdir, sizeof tmpdir, "/tmp/ts_analysis_XXXXXX");
-    CHECK(mkdtemp(tmpdir) != NULL);
+    snprintf(ts_test_tmpdir(), TS_TEST_TMPDIR_LEN, "/tmp/ts_analysis_XXXXXX");
+    CHECK(mkdtemp(ts_test_tmpdir()) != NULL);
     atexit(cleanup);
 }
 

@@ -26,34 +26,6 @@
 #define SMALL_VTU TS_TEST_DATA "/vtu/nshell2-field.vtu"
 #define OLD_VTU TS_TEST_DATA "/vtu/nshell3-ours-61a84eb.vtu"
 
-static char tmpdir[64];
-
-static const char *tmp_path(const char *name)
-{
-    static char buf[4][256];
-    static int k;
-    k = (k + 1) % 4;
-    snprintf(buf[k], sizeof buf[k], "%s/%s", tmpdir, name);
-    return buf[k];
-}
-
-static char *slurp(const char *path)
-{
-    FILE *fp = fopen(path, "rb");
-    if (!fp) return NULL;
-    fseek(fp, 0, SEEK_END);
-    long n = ftell(fp);
-    fseek(fp, 0, SEEK_SET);
-    char *buf = malloc((size_t)n + 1);
-    if (buf && fread(buf, 1, (size_t)n, fp) != (size_t)n) {
-        free(buf);
-        buf = NULL;
-    }
-    if (buf) buf[n] = '\0';
-    fclose(fp);
-    return buf;
-}
-
 static int spit(const char *path, const char *text)
 {
     FILE *fp = fopen(path, "wb");
@@ -188,7 +160,7 @@ static void test_round_trip_ours(void)
     ts_vesicle a, b;
     ts_params p;
     CHECK(our_vesicle(&a, &p) == 0);
-    const char *path = tmp_path("ours.vtu");
+    const char *path = ts_test_path("ours.vtu");
     CHECK(ts_vtu_write(path, &a, "nshell = 4\n", p.seed, 7, NULL) == TS_VTU_OK);
     long it = -2;
     char msg[4096];
@@ -227,7 +199,7 @@ static void test_ours_other_nshell(void)
     ts_vesicle a, b;
     ts_params p;
     CHECK(our_vesicle(&a, &p) == 0);
-    const char *path = tmp_path("nshell.vtu");
+    const char *path = ts_test_path("nshell.vtu");
     CHECK(ts_vtu_write(path, &a, NULL, p.seed, 0, NULL) == TS_VTU_OK);
     p.nshell = 10;
     char msg[4096];
@@ -263,7 +235,7 @@ static int file_ring(const char *text, int i, int32_t *out)
 
 static bool rings_as_in_file(const ts_vesicle *v, const char *path)
 {
-    char *text = slurp(path);
+    char *text = ts_test_slurp(path, NULL);
     if (!text) return false;
     bool same = true;
     for (int i = 0; i < v->m.nv && same; i++) {
@@ -402,7 +374,7 @@ static void test_small_field_file(void)
 /* The small field file with substitutions (from, to, ..., NULL) at path; 0 on success. */
 static int write_variant(const char *path, const char *src, ...)
 {
-    char *text = slurp(src);
+    char *text = ts_test_slurp(src, NULL);
     va_list ap;
     va_start(ap, src);
     const char *from;
@@ -426,7 +398,7 @@ static void test_optional_data(void)
     p.nshell = 2;
     ts_vesicle v, ref;
     char msg[4096];
-    const char *path = tmp_path("variant.vtu");
+    const char *path = ts_test_path("variant.vtu");
     CHECK(restore_msg(SMALL_VTU, &p, &ref, NULL, msg, sizeof msg) == TS_RESTORE_OK);
     /* the stored V0 wins over the current volume */
     CHECK(write_variant(path, SMALL_VTU, "</constant_volume>", "</x>", "<constant_volume>",
@@ -468,7 +440,7 @@ static void test_optional_data(void)
     /* our file without its species array: the species derived from the point data are the original ones */
     ts_vesicle a;
     CHECK(our_vesicle(&a, &p) == 0);
-    const char *ours = tmp_path("ours.vtu");
+    const char *ours = ts_test_path("ours.vtu");
     CHECK(ts_vtu_write(ours, &a, NULL, p.seed, 1, NULL) == TS_VTU_OK);
     CHECK(write_variant(path, ours, "Name=\"species\"", "Name=\"specie\"", NULL) == 0);
     rc = restore_msg(path, &p, &v, NULL, msg, sizeof msg);
@@ -550,7 +522,7 @@ static void test_windings(void)
     CHECK(count_outward(&o.m, (const int32_t (*)[3])o.m.tri) == 0);
     CHECK(o.p.species_count[1] == 8);
 
-    const char *path = tmp_path("ours.vtu");
+    const char *path = ts_test_path("ours.vtu");
     CHECK(ts_vtu_write_at(path, &o, NULL, p.seed, 1, 40, NULL) == TS_VTU_OK);
     ft = file_triangles(path, o.m.nb, o.m.nt);
     CHECK(ft != NULL);
@@ -571,12 +543,12 @@ static void test_windings(void)
 
     /* a winding attribute that is not "outward" or "inward" is refused; one that contradicts the
      * triangles gives a note, and the triangles' own orientation is used */
-    CHECK(write_variant(tmp_path("variant.vtu"), path, "winding=\"outward\"", "winding=\"sideways\"", NULL) == 0);
-    rc = restore_msg(tmp_path("variant.vtu"), &p, &n, NULL, msg, sizeof msg);
+    CHECK(write_variant(ts_test_path("variant.vtu"), path, "winding=\"outward\"", "winding=\"sideways\"", NULL) == 0);
+    rc = restore_msg(ts_test_path("variant.vtu"), &p, &n, NULL, msg, sizeof msg);
     CHECK_MSG(rc == TS_RESTORE_EREFUSED && strstr(msg, "winding"), "rc %d: %s", rc, msg);
     if (rc == TS_RESTORE_OK) ts_vesicle_free(&n);
-    CHECK(write_variant(tmp_path("variant.vtu"), OLD_VTU, "<trisurf ", "<trisurf winding=\"outward\" ", NULL) == 0);
-    rc = restore_msg(tmp_path("variant.vtu"), &p, &n, NULL, msg, sizeof msg);
+    CHECK(write_variant(ts_test_path("variant.vtu"), OLD_VTU, "<trisurf ", "<trisurf winding=\"outward\" ", NULL) == 0);
+    rc = restore_msg(ts_test_path("variant.vtu"), &p, &n, NULL, msg, sizeof msg);
     CHECK_MSG(rc == TS_RESTORE_OK && strstr(msg, "note") && strstr(msg, "inwards"), "rc %d: %s", rc, msg);
     if (rc == TS_RESTORE_OK) {
         compare_vesicles(&o, &n);
@@ -599,9 +571,9 @@ static void test_omitted_arrays(void)
     for (int s = 0; s < 5; s++) ts_sweep(&a, rng);
     CHECK(ts_center(&a) == 0);
     ts_rng_destroy(rng);
-    const char *path = tmp_path("ours.vtu");
+    const char *path = ts_test_path("ours.vtu");
     CHECK(ts_vtu_write(path, &a, NULL, p.seed, 2, NULL) == TS_VTU_OK);
-    char *text = slurp(path);
+    char *text = ts_test_slurp(path, NULL);
     CHECK(text && !strstr(text, "Name=\"direct_force\"") && !strstr(text, "Name=\"force\"") &&
           !strstr(text, "Name=\"adhesion_strength\""));
     free(text);
@@ -613,8 +585,8 @@ static void test_omitted_arrays(void)
         ts_vesicle_free(&b);
     }
     /* the field's files must keep their arrays: without winding="..." direct_force is required */
-    CHECK(write_variant(tmp_path("variant.vtu"), path, "winding=\"outward\" ", "", NULL) == 0);
-    rc = restore_msg(tmp_path("variant.vtu"), &p, &b, NULL, msg, sizeof msg);
+    CHECK(write_variant(ts_test_path("variant.vtu"), path, "winding=\"outward\" ", "", NULL) == 0);
+    rc = restore_msg(ts_test_path("variant.vtu"), &p, &b, NULL, msg, sizeof msg);
     CHECK_MSG(rc == TS_RESTORE_EREFUSED && strstr(msg, "direct_force"), "rc %d: %s", rc, msg);
     if (rc == TS_RESTORE_OK) ts_vesicle_free(&b);
     ts_vesicle_free(&a);
@@ -624,7 +596,7 @@ static void test_omitted_arrays(void)
  * apply; expect code 3 and msg_part in the message. */
 static void refused_variant(const char *msg_part, ...)
 {
-    char *text = slurp(SMALL_VTU);
+    char *text = ts_test_slurp(SMALL_VTU, NULL);
     va_list ap;
     va_start(ap, msg_part);
     const char *from;
@@ -637,7 +609,7 @@ static void refused_variant(const char *msg_part, ...)
     }
     va_end(ap);
     if (!text) return;
-    const char *path = tmp_path("variant.vtu");
+    const char *path = ts_test_path("variant.vtu");
     CHECK(spit(path, text) == 0);
     free(text);
     ts_params p;
@@ -659,9 +631,9 @@ static void test_bad_field_files(void)
     field_params(&p);
     ts_vesicle v;
     char msg[4096];
-    CHECK(restore_msg(tmp_path("no-such-file.vtu"), &p, &v, NULL, msg, sizeof msg) == TS_RESTORE_EIO);
+    CHECK(restore_msg(ts_test_path("no-such-file.vtu"), &p, &v, NULL, msg, sizeof msg) == TS_RESTORE_EIO);
     CHECK(strstr(msg, "cannot open") != NULL);
-    const char *path = tmp_path("not-xml.vtu");
+    const char *path = ts_test_path("not-xml.vtu");
     CHECK(spit(path, "this is not XML <VTKFile\n") == 0);
     CHECK(restore_msg(path, &p, &v, NULL, msg, sizeof msg) == TS_RESTORE_EREFUSED);
     CHECK_MSG(strstr(msg, "XML") != NULL, "%s", msg);
@@ -705,7 +677,7 @@ static void refused_ours(void (*breakit)(ts_vesicle *), const char *msg_part)
     ts_params p;
     CHECK(our_vesicle(&a, &p) == 0);
     breakit(&a);
-    const char *path = tmp_path("broken.vtu");
+    const char *path = ts_test_path("broken.vtu");
     CHECK(ts_vtu_write(path, &a, NULL, p.seed, 3, NULL) == TS_VTU_OK);
     char msg[4096];
     long it = 9;
@@ -768,7 +740,7 @@ static void test_bad_ours(void)
 /* With neither our rings nor <vtxn>, the topology comes from the triangles of Cells. */
 static void test_from_triangles_only(void)
 {
-    char *text = slurp(SMALL_VTU);
+    char *text = ts_test_slurp(SMALL_VTU, NULL);
     char *s = text;
     /* drop every <vtxn ...>...</vtxn> */
     char *out = text ? malloc(strlen(text) + 1) : NULL;
@@ -788,7 +760,7 @@ static void test_from_triangles_only(void)
     }
     out[n] = '\0';
     CHECK(strstr(out, "<vtxn") == NULL);
-    const char *path = tmp_path("no-rings.vtu");
+    const char *path = ts_test_path("no-rings.vtu");
     CHECK(spit(path, out) == 0);
     ts_params p;
     field_params(&p);
@@ -824,8 +796,8 @@ static void test_from_triangles_only(void)
 
 static void setup(void)
 {
-    snprintf(tmpdir, sizeof tmpdir, "/tmp/ts_test_restore_vtu_XXXXXX");
-    if (!mkdtemp(tmpdir)) {
+    snprintf(ts_test_tmpdir(), TS_TEST_TMPDIR_LEN, "/tmp/ts_test_restore_vtu_XXXXXX");
+    if (!mkdtemp(ts_test_tmpdir())) {
         perror("mkdtemp");
         exit(2);
     }
@@ -834,8 +806,8 @@ static void setup(void)
 static void teardown(void)
 {
     const char *names[] = {"ours.vtu", "nshell.vtu", "variant.vtu", "not-xml.vtu", "broken.vtu", "no-rings.vtu"};
-    for (size_t k = 0; k < sizeof names / sizeof names[0]; k++) remove(tmp_path(names[k]));
-    rmdir(tmpdir);
+    for (size_t k = 0; k < sizeof names / sizeof names[0]; k++) remove(ts_test_path(names[k]));
+    rmdir(ts_test_tmpdir());
 }
 
 static void test_setup(void) { setup(); }

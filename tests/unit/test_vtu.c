@@ -29,17 +29,6 @@
 #define FIELD_VTU_REL TS_SOURCE_DIR "/../shared/data/field-vtu/nshell4-cmc12.vtu"
 #define FIELD_VTU_ABS "/work/shared/data/field-vtu/nshell4-cmc12.vtu"
 
-static char tmpdir[64];
-
-static const char *tmp_path(const char *name)
-{
-    static char buf[4][256];
-    static int k;
-    k = (k + 1) % 4;
-    snprintf(buf[k], sizeof buf[k], "%s/%s", tmpdir, name);
-    return buf[k];
-}
-
 static int make_vesicle(ts_vesicle *v)
 {
     ts_params p;
@@ -54,32 +43,6 @@ static int make_vesicle(ts_vesicle *v)
     for (int s = 0; rc == 0 && s < 3; s++) ts_sweep(v, rng);
     ts_rng_destroy(rng);
     return rc;
-}
-
-static char *slurp(const char *path, size_t *len)
-{
-    FILE *fp = fopen(path, "rb");
-    if (!fp) return NULL;
-    size_t cap = 1 << 16, n = 0;
-    char *buf = malloc(cap + 1);
-    size_t got;
-    while (buf && (got = fread(buf + n, 1, cap - n, fp)) > 0) {
-        n += got;
-        if (n == cap) {
-            char *b = realloc(buf, 2 * cap + 1);
-            if (!b) {
-                free(buf);
-                buf = NULL;
-                break;
-            }
-            buf = b;
-            cap *= 2;
-        }
-    }
-    fclose(fp);
-    if (buf) buf[n] = '\0';
-    if (len) *len = n;
-    return buf;
 }
 
 /* ---- an independent decoder of VTK's compressed inline binary (strict: padding only at the end of
@@ -230,9 +193,9 @@ static void vtu_decodes_to_state(void)
     ts_vesicle v;
     CHECK(make_vesicle(&v) == 0);
     if (!host_little_endian()) return;
-    const char *path = tmp_path("timestep_000007.vtu");
+    const char *path = ts_test_path("timestep_000007.vtu");
     CHECK(ts_vtu_write(path, &v, tape, 1234, 7, stderr) == 0);
-    CHECK(access(tmp_path("timestep_000007.vtu.tmp"), F_OK) != 0);
+    CHECK(access(ts_test_path("timestep_000007.vtu.tmp"), F_OK) != 0);
 
     xmlDocPtr doc = xmlReadFile(path, NULL, XML_PARSE_NONET | XML_PARSE_HUGE);
     CHECK(doc != NULL);
@@ -420,7 +383,7 @@ static void vtu_paraview_view(void)
     ts_vesicle v;
     CHECK(make_vesicle(&v) == 0);
     if (!host_little_endian()) return;
-    const char *path = tmp_path("timestep_000007.vtu");
+    const char *path = ts_test_path("timestep_000007.vtu");
     CHECK(ts_vtu_write_at(path, &v, tape, 1234, 7, 123456, stderr) == 0);
     xmlDocPtr doc = xmlReadFile(path, NULL, XML_PARSE_NONET | XML_PARSE_HUGE);
     CHECK(doc != NULL);
@@ -558,7 +521,7 @@ static void vtu_arrays_follow_tape(void)
     ts_vesicle v;
     CHECK(rng && ts_vesicle_create(&v, &p, rng) == 0);
     ts_rng_destroy(rng);
-    const char *path = tmp_path("a.vtu");
+    const char *path = ts_test_path("a.vtu");
     CHECK(ts_vtu_write(path, &v, NULL, 77, 0, stderr) == 0);
     xmlDocPtr doc = xmlReadFile(path, NULL, XML_PARSE_NONET | XML_PARSE_HUGE);
     CHECK(doc != NULL);
@@ -590,14 +553,14 @@ static void tape_round_trip(void)
 {
     ts_vesicle v;
     CHECK(make_vesicle(&v) == 0);
-    const char *path = tmp_path("tape.vtu");
+    const char *path = ts_test_path("tape.vtu");
     CHECK(ts_vtu_write(path, &v, tape, 1, 0, stderr) == 0);
     char *text = NULL;
     CHECK(ts_vtu_read_tape(path, &text, stderr) == 0);
     CHECK(text && strcmp(text, tape) == 0);
     free(text);
     /* no raw ']]>' or '<' from the tape in the file */
-    char *file = slurp(path, NULL);
+    char *file = ts_test_slurp(path, NULL);
     CHECK(file && !strstr(file, "]]>") && !strstr(file, "< and"));
     free(file);
     /* NULL tape: an empty element */
@@ -617,17 +580,17 @@ static void byte_identical_and_nonfinite(void)
 {
     ts_vesicle v;
     CHECK(make_vesicle(&v) == 0);
-    const char *a = tmp_path("a.vtu"), *b = tmp_path("b.vtu");
+    const char *a = ts_test_path("a.vtu"), *b = ts_test_path("b.vtu");
     CHECK(ts_vtu_write(a, &v, tape, 99, 3, stderr) == 0);
     CHECK(ts_vtu_write(b, &v, tape, 99, 3, stderr) == 0);
     size_t la = 0, lb = 0;
-    char *fa = slurp(a, &la), *fb = slurp(b, &lb);
+    char *fa = ts_test_slurp(a, &la), *fb = ts_test_slurp(b, &lb);
     CHECK(fa && fb && la == lb && memcmp(fa, fb, la) == 0);
     free(fa);
     free(fb);
     /* overwriting an existing file works (rename over it) and leaves no temporary */
     CHECK(ts_vtu_write(a, &v, tape, 99, 3, stderr) == 0);
-    CHECK(access(tmp_path("a.vtu.tmp"), F_OK) != 0);
+    CHECK(access(ts_test_path("a.vtu.tmp"), F_OK) != 0);
 
     v.vr[2].ebend = NAN;
     v.m.x[1][0] = INFINITY;
@@ -648,16 +611,16 @@ static void unwritable_path(void)
 {
     ts_vesicle v;
     CHECK(make_vesicle(&v) == 0);
-    const char *path = tmp_path("no-such-dir/timestep_000000.vtu");
+    const char *path = ts_test_path("no-such-dir/timestep_000000.vtu");
     FILE *err = tmpfile();
     CHECK(err != NULL);
     if (!err) return;
     CHECK(ts_vtu_write(path, &v, tape, 1, 0, err) == 1);
     const char *files[] = {"x.vtu"};
     const long steps[] = {0};
-    CHECK(ts_pvd_write(tmp_path("no-such-dir/out.pvd"), files, steps, 1, err) == 1);
+    CHECK(ts_pvd_write(ts_test_path("no-such-dir/out.pvd"), files, steps, 1, err) == 1);
     ts_stats st;
-    CHECK(ts_stats_open(&st, tmp_path("no-such-dir/statistics.csv"), NULL, false, err) == 1);
+    CHECK(ts_stats_open(&st, ts_test_path("no-such-dir/statistics.csv"), NULL, false, err) == 1);
     rewind(err);
     char msg[2048] = {0};
     size_t got = fread(msg, 1, sizeof msg - 1, err);
@@ -665,10 +628,10 @@ static void unwritable_path(void)
     CHECK(got > 0 && strstr(msg, path) != NULL);
     CHECK(strstr(msg, "out.pvd") != NULL && strstr(msg, "statistics.csv") != NULL);
     /* a directory in the way of the rename is an error too, and the temporary is removed */
-    const char *dir = tmp_path("adir.vtu");
+    const char *dir = ts_test_path("adir.vtu");
     CHECK(mkdir(dir, 0755) == 0);
     CHECK(ts_vtu_write(dir, &v, tape, 1, 0, NULL) == 1);
-    CHECK(access(tmp_path("adir.vtu.tmp"), F_OK) != 0);
+    CHECK(access(ts_test_path("adir.vtu.tmp"), F_OK) != 0);
     ts_vesicle_free(&v);
 }
 
@@ -684,10 +647,10 @@ static void reader_rejects_corrupt(void)
 {
     ts_vesicle v;
     CHECK(make_vesicle(&v) == 0);
-    const char *path = tmp_path("corrupt.vtu");
+    const char *path = ts_test_path("corrupt.vtu");
     CHECK(ts_vtu_write(path, &v, tape, 1, 0, stderr) == 0);
     size_t len = 0;
-    char *file = slurp(path, &len);
+    char *file = ts_test_slurp(path, &len);
     CHECK(file != NULL);
     if (!file) return;
     double *vals = NULL;
@@ -710,7 +673,7 @@ static void reader_rejects_corrupt(void)
         CHECK(ts_vtu_read_array(path, "Points", &vals, &n, &nc, NULL) == TS_VTU_EFORMAT && !vals);
     }
     /* a missing file */
-    CHECK(ts_vtu_read_array(tmp_path("missing.vtu"), "Points", &vals, &n, &nc, NULL) == TS_VTU_EIO);
+    CHECK(ts_vtu_read_array(ts_test_path("missing.vtu"), "Points", &vals, &n, &nc, NULL) == TS_VTU_EIO);
     free(file);
     ts_vesicle_free(&v);
 }
@@ -719,9 +682,9 @@ static void pvd_lists_files(void)
 {
     const char *files[] = {"timestep_000000.vtu", "timestep_000001.vtu", "a&b.vtu"};
     const long steps[] = {0, 1, 5};
-    const char *path = tmp_path("output.pvd");
+    const char *path = ts_test_path("output.pvd");
     CHECK(ts_pvd_write(path, files, steps, 3, stderr) == 0);
-    CHECK(access(tmp_path("output.pvd.tmp"), F_OK) != 0);
+    CHECK(access(ts_test_path("output.pvd.tmp"), F_OK) != 0);
     xmlDocPtr doc = xmlReadFile(path, NULL, XML_PARSE_NONET);
     CHECK(doc != NULL);
     if (!doc) return;
@@ -807,7 +770,7 @@ static void statistics_csv(void)
     CHECK(hl > 13 && strcmp(header + hl - 13, ",wall_seconds") == 0); /* measures between (test_measures.c) */
     CHECK(header[hl - 1] != ',');
 
-    const char *path = tmp_path("statistics.csv");
+    const char *path = ts_test_path("statistics.csv");
     ts_stats st;
     CHECK(ts_stats_open(&st, path, &v.p, false, stderr) == 0);
     ts_stats_extra x = {.start = v.count, .wall_seconds = 0.25};
@@ -818,7 +781,7 @@ static void statistics_csv(void)
     CHECK(ts_stats_row(&st, &v, 5, 1700000000, &x, stderr) == 0);
     CHECK(ts_stats_close(&st, stderr) == 0);
 
-    char *file = slurp(path, NULL);
+    char *file = ts_test_slurp(path, NULL);
     CHECK(file != NULL);
     if (!file) return;
     char *nl = strchr(file, '\n');
@@ -858,21 +821,21 @@ static void statistics_csv(void)
     CHECK(ts_stats_open(&st, path, &v.p, true, stderr) == 0);
     CHECK(ts_stats_row(&st, &v, 6, 1700000002, NULL, stderr) == 0);
     CHECK(ts_stats_close(&st, stderr) == 0);
-    file = slurp(path, NULL);
+    file = ts_test_slurp(path, NULL);
     CHECK(file && count_char(file, '\n') == 3 && strstr(file, "\n1700000002,6,") &&
           !strstr(file, "1700000001"));
     free(file);
 
     /* append to a missing file writes the header */
-    const char *p2 = tmp_path("statistics2.csv");
+    const char *p2 = ts_test_path("statistics2.csv");
     CHECK(ts_stats_open(&st, p2, &v.p, true, stderr) == 0);
     CHECK(ts_stats_close(&st, stderr) == 0);
-    file = slurp(p2, NULL);
+    file = ts_test_slurp(p2, NULL);
     CHECK(file && strlen(file) == hl + 1);
     free(file);
 
     /* append to a file with other columns (the field's) is refused */
-    const char *p3 = tmp_path("statistics3.csv");
+    const char *p3 = ts_test_path("statistics3.csv");
     fp = fopen(p3, "w");
     fputs("Epoch,OuterLoop,VertexMoveSucessRate,BondFlipSuccessRate,Volume,Area,lamdba1,lambda2,"
           "lambda3,Kc(2-9),Kc(6-9),Kc(2-end),Kc(3-6),\n",
@@ -891,15 +854,15 @@ static void cleanup(void)
         "timestep_000007.vtu", "tape.vtu",        "a.vtu",           "b.vtu",       "output.pvd",
         "statistics.csv",      "statistics2.csv", "statistics3.csv", "adir.vtu.tmp",
         "corrupt.vtu"};
-    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) remove(tmp_path(names[i]));
-    rmdir(tmp_path("adir.vtu"));
-    CHECK(rmdir(tmpdir) == 0); /* nothing else was left behind */
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) remove(ts_test_path(names[i]));
+    rmdir(ts_test_path("adir.vtu"));
+    CHECK(rmdir(ts_test_tmpdir()) == 0); /* nothing else was left behind */
 }
 
 static void setup(void)
 {
-    snprintf(tmpdir, sizeof tmpdir, "/tmp/test_vtu.XXXXXX");
-    CHECK(mkdtemp(tmpdir) != NULL);
+    snprintf(ts_test_tmpdir(), TS_TEST_TMPDIR_LEN, "/tmp/test_vtu.XXXXXX");
+    CHECK(mkdtemp(ts_test_tmpdir()) != NULL);
 }
 
 TEST_MAIN("vtu", setup, vtu_decodes_to_state, vtu_paraview_view, vtu_arrays_follow_tape, tape_round_trip, byte_identical_and_nonfinite,
