@@ -785,9 +785,8 @@ static int tape_has_content(const char *s)
     return 0;
 }
 
-/* Load the tape with its diagnostics collected first and printed once each: a -c override of a key
- * the tape sets on two lines replaces both, and its error would otherwise be printed twice. Then the
- * checks of issue 19: an empty tape is refused, and the global physical values must be usable. */
+/* Load the tape (its diagnostics are printed once each, tape_diag.c), after the checks of issue 19:
+ * an empty tape is refused; then the global physical values must be usable. */
 static int load_tape(const ts_cli *cli, ts_tape *tape)
 {
     memset(tape, 0, sizeof *tape);
@@ -803,25 +802,8 @@ static int load_tape(const ts_cli *cli, ts_tape *tape)
         free(text);
         return TS_EXIT_INPUT;
     }
-    char *buf = NULL;
-    size_t len = 0;
-    FILE *mem = open_memstream(&buf, &len);
-    rc = ts_tape_load_text(cli->tape, text, cli->overrides, tape, mem ? mem : stderr);
+    rc = ts_tape_load_text(cli->tape, text, cli->overrides, tape, stderr);
     free(text);
-    if (mem) {
-        fclose(mem);
-        const char *prev = NULL;
-        size_t prev_len = 0;
-        for (char *line = buf; line && *line;) {
-            char *eol = strchr(line, '\n');
-            size_t n = eol ? (size_t)(eol - line + 1) : strlen(line);
-            if (!prev || n != prev_len || memcmp(prev, line, n) != 0) fwrite(line, 1, n, stderr);
-            prev = line;
-            prev_len = n;
-            line += n;
-        }
-        free(buf);
-    }
     if (rc) return rc == TS_TAPE_IO_ERROR ? TS_EXIT_IO : TS_EXIT_INPUT;
     const char *bad = ts_params_check_globals(&tape->p);
     if (bad) {

@@ -94,7 +94,13 @@ void tape_flush_diags(struct load *ld, FILE *err)
     for (size_t i = 0; i < ld->ndiags; i++) {
         const struct diag *d = &ld->diags[i];
         const char *sev = d->sev == SEV_ERROR ? "error" : "note";
-        if (err) {
+        /* a line printed just before is not printed again (a -c override of a key the tape sets on
+         * two lines is checked at each, and both come out as "<command-line>: ..."); sorting made the
+         * two neighbours */
+        const struct diag *p = i > 0 ? &ld->diags[i - 1] : NULL;
+        const bool same_place = p && p->at.cmdline == d->at.cmdline && (d->at.cmdline || p->at.line == d->at.line);
+        const bool repeat = same_place && p->sev == d->sev && strcmp(p->msg, d->msg) == 0;
+        if (err && !repeat) {
             if (d->at.cmdline)
                 fprintf(err, "<command-line>: %s: %s\n", sev, d->msg);
             else if (d->at.line > 0)
@@ -102,8 +108,8 @@ void tape_flush_diags(struct load *ld, FILE *err)
             else
                 fprintf(err, "%s: %s: %s\n", ld->name, sev, d->msg);
         }
-        free(d->msg);
     }
+    for (size_t i = 0; i < ld->ndiags; i++) free(ld->diags[i].msg);
     free(ld->diags);
     ld->diags = NULL;
     ld->ndiags = ld->cap = 0;
