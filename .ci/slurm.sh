@@ -121,9 +121,11 @@ same_as_reference "$tmp/par"
 log "GNU parallel: interrupted and resumed sweep equals the reference"
 
 # ---- SLURM: task 5 stopped by scancel --signal=TERM --batch, then the array submitted again -------
+# (in a folder whose path has a blank and a '%', which the #SBATCH lines must carry: quoted, '%%')
+slm="slm 50%"
 eval "$($SUDO sh scripts/slurm-local.sh start "$slurm_dir")"
 log "SLURM up"
-make_sweep slm
+make_sweep "$slm"
 wait_job() { # JOBID: until squeue no longer lists it
     n=0
     while [ -n "$(squeue -h -j "$1" 2>/dev/null)" ]; do
@@ -131,23 +133,23 @@ wait_job() { # JOBID: until squeue no longer lists it
         sleep 0.1
     done
 }
-job=$(sbatch --parsable "$tmp/slm/sweep.sbatch") || fail "sbatch"
-midway "$tmp/slm" 5 >/dev/null
+job=$(sbatch --parsable "$tmp/$slm/sweep.sbatch") || fail "sbatch"
+midway "$tmp/$slm" 5 >/dev/null
 # SLURM 22.05 delivers the signal but exits 229 (ESLURM_ALREADY_DONE & 255) for an array task; the
 # outcome is checked below (exit 5 recorded, "stopped by signal 15" in the run's log)
 scancel --signal=TERM --batch "${job}_5" || log "scancel exited $? (the delivery is checked below)"
 wait_job "$job"
-interrupted "$tmp/slm" 5
-grep -q "stopped by signal 15" "$tmp/slm/runs/0005_"*/log.txt || fail "task 5's trisurf did not get the TERM"
-job=$(sbatch --parsable "$tmp/slm/sweep.sbatch") || fail "sbatch (again)"
+interrupted "$tmp/$slm" 5
+grep -q "stopped by signal 15" "$tmp/$slm/runs/0005_"*/log.txt || fail "task 5's trisurf did not get the TERM"
+job=$(sbatch --parsable "$tmp/$slm/sweep.sbatch") || fail "sbatch (again)"
 wait_job "$job"
-all_done "$tmp/slm"
-summarise "$tmp/slm"
-same_as_reference "$tmp/slm"
-for r in "$tmp"/slm/runs/*/; do
+all_done "$tmp/$slm"
+summarise "$tmp/$slm"
+same_as_reference "$tmp/$slm"
+for r in "$tmp/$slm"/runs/*/; do
     grep -q "run.sh: start on .*, slurm job [0-9]" "$r/log.txt" || fail "$r/log.txt does not name its SLURM job"
 done
-[ "$(ls "$tmp/slm/logs" | wc -l)" -eq 16 ] || fail "not one SLURM log per array task and submission"
+[ "$(ls "$tmp/$slm/logs" | wc -l)" -eq 16 ] || fail "not one SLURM log per array task and submission"
 log "SLURM: interrupted and resubmitted sweep equals the reference"
 $SUDO sh scripts/slurm-local.sh stop "$slurm_dir"
 log "SLURM stopped; .ci/slurm.sh passed"

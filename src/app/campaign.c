@@ -170,7 +170,12 @@ static char *sbatch_script(const ts_spec *s, const char *sweep, int nruns)
     sb_add(&b, "\n#SBATCH --ntasks=1\n#SBATCH --cpus-per-task=%d\n", k);
     if (s->slurm_time) sb_add(&b, "#SBATCH --time=%s\n", s->slurm_time);
     sb_add(&b, "#SBATCH --signal=B:TERM@%d\n#SBATCH --requeue\n#SBATCH --open-mode=append\n", s->slurm_signal);
-    sb_add(&b, "#SBATCH --output=%s/logs/slurm-%%A_%%a.out\n", sweep);
+    /* the folder's path in double quotes (sbatch splits a #SBATCH line at blanks otherwise), each '%'
+     * doubled (a literal '%' in a SLURM file name pattern); write_sweep refuses the characters that a
+     * quoted #SBATCH argument cannot carry */
+    sb_add(&b, "#SBATCH --output=\"");
+    for (const char *c = sweep; *c; c++) sb_add(&b, *c == '%' ? "%%%%" : "%c", *c);
+    sb_add(&b, "/logs/slurm-%%A_%%a.out\"\n");
     for (int i = 0; i < s->nslurm_options; i++) sb_add(&b, "#SBATCH %s\n", s->slurm_options[i]);
     sb_add(&b, "set -u\nSWEEP=");
     sb_quote(&b, sweep);
@@ -578,11 +583,34 @@ static int match_index(const ts_spec *s, plan *pl, const ts_index *x, const char
     return errors ? TS_EXIT_STATE : 0;
 }
 
+/* A character of the sweep folder's absolute path that sweep.sbatch's quoted #SBATCH --output line
+ * cannot carry (a double quote, a backslash, a control character), or 0. */
+static int sbatch_unsafe(const char *path)
+{
+    for (const unsigned char *c = (const unsigned char *)path; *c; c++)
+        if (*c == '"' || *c == '\\' || *c < 0x20 || *c == 0x7f) return *c;
+    return 0;
+}
+
 static int write_sweep(const ts_spec *s, plan *pl, const ts_index *x, int *nnew, int *nfiles)
 {
     int changed = 0, rc = 0;
     *nnew = 0;
     *nfiles = 0;
+    {
+        char cwd[PATH_MAX];
+        const int rel = s->output[0] != '/';
+        if (rel && !getcwd(cwd, sizeof cwd)) cwd[0] = '\0';
+        const int bad_cwd = rel ? sbatch_unsafe(cwd) : 0, bad = bad_cwd ? bad_cwd : sbatch_unsafe(s->output);
+        if (bad) {
+            fprintf(stderr,
+                    "trisurf sweep: error: the sweep folder's path %s%s%s contains %s (0x%02x), which the "
+                    "#SBATCH lines of sweep.sbatch cannot carry; choose a folder whose path has no double "
+                    "quote, backslash or control character\n",
+                    rel ? cwd : "", rel ? "/" : "", s->output, bad == '"' ? "a double quote" : bad == '\\' ? "a backslash" : "a control character", bad);
+            return TS_EXIT_INPUT;
+        }
+    }
     char *runs_dir = ts_path_join(s->output, "runs"), *logs = ts_path_join(s->output, "logs");
     if (!runs_dir || !logs || ts_mkdir_p(s->output) != 0 || ts_mkdir_p(runs_dir) != 0 || ts_mkdir_p(logs) != 0) {
         fprintf(stderr, "trisurf sweep: error: cannot create the sweep folder %s: %s\n", s->output, strerror(errno));
@@ -595,6 +623,12 @@ static int write_sweep(const ts_spec *s, plan *pl, const ts_index *x, int *nnew,
     if (!realpath(s->output, real)) {
         free(runs_dir);
         return TS_EXIT_IO;
+    }
+    if (sbatch_unsafe(real)) { /* through a symbolic link */
+        fprintf(stderr, "trisurf sweep: error: the sweep folder resolves to %s, whose path the #SBATCH lines of "
+                        "sweep.sbatch cannot carry (a double quote, backslash or control character)\n", real);
+        free(runs_dir);
+        return TS_EXIT_INPUT;
     }
     /* runs.csv: the old rows (also runs no longer in the spec), then the new ones by index */
     int total = x->nruns;

@@ -95,6 +95,21 @@ grep -qx '#SBATCH --cpus-per-task=3' "$sw/sweep.sbatch" || fail "no --cpus-per-t
 grep -qx '#SBATCH --time=00:10:00' "$sw/sweep.sbatch" || fail "no --time"
 grep -qx '#SBATCH --partition=debug' "$sw/sweep.sbatch" || fail "no slurm_option line"
 bash -n "$sw/sweep.sbatch" && bash -n "$sw/run.sh" && sh -n "$sw/parallel.sh" || fail "a script does not parse"
+grep -qx "#SBATCH --output=\"$(realpath "$sw")/logs/slurm-%A_%a.out\"" "$sw/sweep.sbatch" ||
+    fail "output line: $(grep output "$sw/sweep.sbatch")"
+# a folder with a blank and a '%' in its path: quoted, the '%' doubled (a literal '%' for SLURM); a
+# double quote in the path cannot be carried by a #SBATCH line: refused, exit 2, nothing written
+odd="$tmp/odd 50%"; mkdir -p "$odd"; cp "$tmp/base.tape" "$odd/tape"; printf 'base = tape\nvary w = 0.5, 1\n' > "$odd/spec"
+(cd "$odd" && "$exe" sweep spec > out 2>&1) || fail "sweep in '$odd': $(cat "$odd/out")"
+grep -qx "#SBATCH --output=\"$(realpath "$odd" | sed 's/%/%%/g')/logs/slurm-%A_%a.out\"" "$odd/sweep.sbatch" ||
+    fail "output line in '$odd': $(grep output "$odd/sweep.sbatch")"
+bash -n "$odd/sweep.sbatch" || fail "the odd folder's sweep.sbatch does not parse"
+dq="$tmp/dq\"x"; mkdir -p "$dq"; cp "$tmp/base.tape" "$dq/tape"; printf 'base = tape\noutput = out-dir\nvary w = 0.5, 1\n' > "$dq/spec"
+(cd "$dq" && "$exe" sweep spec > out 2> err); rc=$?
+[ $rc -eq 2 ] || fail "a double quote in the sweep path: exit $rc, expected 2"
+grep -qF "contains a double quote (0x22), which the #SBATCH lines of sweep.sbatch cannot carry" "$dq/err" ||
+    fail "a double quote in the sweep path: $(cat "$dq/err")"
+[ ! -e "$dq/out-dir" ] || fail "a double quote in the sweep path: the sweep folder was made"
 [ "$(wc -l < "$sw/jobs.txt")" -eq 8 ] || fail "jobs.txt"
 
 # ---- idempotence: the same spec changes no file, not even a time stamp ----------------------------
