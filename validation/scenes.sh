@@ -1,27 +1,29 @@
 #!/bin/sh
 # SPDX-License-Identifier: GPL-3.0-or-later
 # The scene table of docs/scenes.md, at steady state (issue 20): a reduced set of scenes of examples/
-# at REF (nshell 15, cotangent) and at smaller nshell with the same scheme, 3 seeds each, from
-# relaxed starts; every run is analysed by `trisurf analyze` (steady-state detector, docs/analysis.md)
-# and compared on its steady window. Everything runs under nice -n 19, at most JOBS (default 2)
-# processes at once.
+# at REF (nshell 10, cotangent) and at other nshell with the same scheme, 3 seeds each, from relaxed
+# starts; every run is analysed by `trisurf analyze` (steady-state detector, docs/analysis.md) and
+# compared on its steady window. Everything runs under nice -n NICE (default 10), JOBS (default 1)
+# simulations at a time.
 #
-#   validation/scenes.sh           full run (about 40 CPU-minutes of simulation, 37 in the committed run; writes
+#   validation/scenes.sh           full run (about 65 CPU-minutes of simulation; writes
 #                                  validation/results/scenes_runs.csv, scenes_series.csv, then the table)
 #   validation/scenes.sh --speed   instruction counts (valgrind --tool=callgrind) of a fixed short run
 #                                  per nshell -> validation/results/scenes_speed.csv (about 2 CPU-minutes)
 #   validation/scenes.sh --quick   smoke test (nshell 6 and 4, a few thousand sweeps, under
 #                                  $BUILD/scenes-quick/; docs untouched)
 #   validation/scenes.sh --continue  as the full run, but keep the runs already done under $BUILD/scenes-runs
-#                                  (first pass analysed: $d.plan and $d/summary.csv present)
+#                                  (analysed after their last pass: $d.done present)
 #   validation/scenes.sh --table   only redo scenes_summary.csv and the table from the committed CSV
 #
-# Environment: BUILD (build directory, default build-val), JOBS (default 2), PYTHON (default python3).
+# Environment: BUILD (build directory, default build-val), JOBS (default 1), NICE (default 10),
+# PYTHON (default python3).
 set -eu
 cd "$(dirname "$0")/.."
 ROOT=$(pwd)
 BUILD=${BUILD:-build-val}
-JOBS=${JOBS:-2}
+JOBS=${JOBS:-1}
+NICE=${NICE:-10}
 PYTHON=${PYTHON:-python3}
 mode=full
 case "${1:-}" in
@@ -37,20 +39,24 @@ esac
 # iterations, and the extension: a run that `trisurf analyze` does not call steady is continued
 # (docs/restart.md) by that many more recorded iterations and analysed again, once. Each iteration
 # is MCSWEEPS sweeps and writes one snapshot.
-SCENES="fig2-f1-w1 fig3e-pearling"
+# One scene only (the CPU budget, docs/scenes.md); REF first, then the candidates, then nshell 12 (is
+# REF itself far from a larger mesh?). Relaxation about 10 autocorrelation times of the slowest
+# measure, recording about 100 (the old runs' tau: 2-3 x 10^4 sweeps at nshell 8-10, more at 12).
+SCENES="fig2-f1-w1"
 SEEDS="1 2 3"
-MCSWEEPS=1000
-REFN=15
-# nshell:relax_iterations:recorded_iterations:extension_iterations, longest first
-PLAN="15:100:300:300 12:60:240:240 10:50:200:200 8:40:160:160"
-SPEEDN="8 10 12 15 30"
+MCSWEEPS=2500
+REFN=10
+# nshell:relax_iterations:recorded_iterations:extension_iterations, in the order they run
+PLAN="10:100:1200:400 8:80:1000:400 6:60:800:400 12:120:1200:400"
+SPEEDN="6 8 10 12 15 30"
+SPEEDSCENES="fig2-f1-w1 fig3e-pearling" # also the scene of the short runs (their table)
 SPEEDSWEEPS=200
 if [ "$mode" = quick ]; then
   OUT=$ROOT/$BUILD/scenes-quick
-  MCSWEEPS=100 REFN=6 PLAN="6:5:30:20 4:5:30:20" SEEDS="1 2" SPEEDN="4 6" SPEEDSWEEPS=20
+  MCSWEEPS=100 REFN=6 PLAN="6:5:30:20 4:5:30:20" SEEDS="1 2" SPEEDN="4 6" SPEEDSWEEPS=20 SPEEDSCENES=$SCENES
   DOC=$OUT/scenes.md
   mkdir -p "$OUT"
-  printf '<!-- scenes-table begin -->\n<!-- scenes-table end -->\n' >"$DOC"
+  printf '<!-- scenes-table begin -->\n<!-- scenes-table end -->\n<!-- scenes-tau begin -->\n<!-- scenes-tau end -->\n' >"$DOC"
 else
   OUT=$ROOT/validation/results
   DOC=$ROOT/docs/scenes.md
@@ -59,14 +65,22 @@ RUNS=$OUT/scenes_runs.csv
 SERIES=$OUT/scenes_series.csv
 SPEED=$OUT/scenes_speed.csv
 SUMMARY=$OUT/scenes_summary.csv
+SHORT=$ROOT/validation/results/scenes_short
 table() {
   "$PYTHON" scripts/scenes_table.py table --runs "$RUNS" --speed "$SPEED" --series "$SERIES" --summary "$SUMMARY" \
-      --doc "$DOC" --ref-nshell "$REFN"
+      --doc "$DOC" --ref-nshell "$REFN" --matched-sweeps 1000000
+  "$PYTHON" scripts/scenes_table.py tau --series "$SERIES" --runs "$RUNS" --label "the runs above" --doc "$DOC"
+  [ "$mode" = quick ] && return 0
+  # the superseded short runs of session 10 (not steady), kept as a record: their table and diagnosis
+  "$PYTHON" scripts/scenes_table.py table --runs "${SHORT}_runs.csv" --speed "$SPEED" --series "${SHORT}_series.csv" \
+      --summary "${SHORT}_summary.csv" --doc "$DOC" --ref-nshell 15 --matched-sweeps 100000 --marker scenes-short-table
+  "$PYTHON" scripts/scenes_table.py tau --series "${SHORT}_series.csv" --runs "${SHORT}_runs.csv" \
+      --label "the short runs" --doc "$DOC" --marker scenes-short-tau
 }
 if [ "$mode" = table ]; then table; exit 0; fi
 
-nice -n 19 cmake -S . -B "$BUILD" -DTS_WERROR=ON >/dev/null
-nice -n 19 cmake --build "$BUILD" -j2 --target trisurf >/dev/null
+nice -n "$NICE" cmake -S . -B "$BUILD" -DTS_WERROR=ON >/dev/null
+nice -n "$NICE" cmake --build "$BUILD" -j2 --target trisurf >/dev/null
 TS=$ROOT/$BUILD/trisurf
 
 if [ "$mode" = quick ] || [ "$mode" = speed ]; then
@@ -75,10 +89,10 @@ if [ "$mode" = quick ] || [ "$mode" = speed ]; then
   tmp=$OUT/.speed
   rm -rf "$tmp"; mkdir -p "$tmp"
   echo "scene,nshell,vertices,sweeps,instructions" >"$SPEED.tmp"
-  for sc in $SCENES; do
+  for sc in $SPEEDSCENES; do
     for n in $SPEEDN; do
       d=$tmp/$sc-$n
-      nice -n 19 valgrind --tool=callgrind --callgrind-out-file="$d.cg" "$TS" --tape "examples/$sc.tape" \
+      nice -n "$NICE" valgrind --tool=callgrind --callgrind-out-file="$d.cg" "$TS" --tape "examples/$sc.tape" \
           -d "$d" -c "nshell=$n,mcsweeps=$SPEEDSWEEPS,iterations=1,inititer=0,random_seed=1,quiet=true" \
           >/dev/null 2>"$d.log"
       ir=$(sed -n 's/^summary: *//p' "$d.cg")
@@ -103,31 +117,31 @@ for p in $PLAN; do
 done
 CONTINUE=0
 [ "$mode" = continue ] && CONTINUE=1
-export TS WORK MCSWEEPS CONTINUE
+export TS WORK MCSWEEPS CONTINUE NICE
 start=$(date +%s)
-# one run: scene nshell relax recorded extension seed; $0 ... $5 below. The first pass runs `recorded`
-# iterations; with EXTEND=1 a run whose summary.csv says steady=0 continues to recorded + extension.
+# one run, self-contained so that a stopped plan leaves complete runs: scene nshell relax recorded
+# extension seed ($0 ... $5 below). It runs `recorded` iterations and is analysed; if summary.csv says
+# steady=0 it is continued (docs/restart.md) to recorded + extension iterations and analysed again.
 run='
-  d=$WORK/$0-n$1-s$5
-  it=$3
-  if [ "$EXTEND" = 1 ]; then
-    [ -f "$d/summary.csv" ] || exit 0
-    [ "$(sed -n "2p" "$d/summary.csv" | cut -d, -f3)" = 0 ] || exit 0
-    it=$(($3 + $4))
-  else
-    [ "$CONTINUE" = 1 ] && [ -f "$d.plan" ] && [ -f "$d/summary.csv" ] && exit 0
-    rm -rf "$d" "$d.time" "$d.log"
+  sc=$0 ns=$1 relax=$2 rec=$3 ext=$4 seed=$5
+  d=$WORK/$sc-n$ns-s$seed
+  [ "$CONTINUE" = 1 ] && [ -f "$d.done" ] && exit 0
+  rm -rf "$d" "$d.time" "$d.log" "$d.done"
+  one() { # $1: recorded iterations
+    echo $(((relax + $1) * MCSWEEPS)) >"$d.plan"
+    /usr/bin/time -a -f "%U %S" -o "$d.time" nice -n "$NICE" "$TS" --tape "examples/$sc.tape" -d "$d" \
+        -c "nshell=$ns,mcsweeps=$MCSWEEPS,inititer=$relax,iterations=$1,random_seed=$seed,quiet=true" \
+        >>"$d.log" 2>&1 || { echo "scenes.sh: $d stopped (see $d.log)" >&2; return 1; }
+    nice -n "$NICE" "$TS" analyze "$d" >>"$d.log" 2>&1 || { echo "scenes.sh: analyze $d failed (see $d.log)" >&2; return 1; }
+  }
+  one "$rec" || exit 0
+  if [ "$(sed -n "2p" "$d/summary.csv" | cut -d, -f3)" = 0 ] && [ "$ext" -gt 0 ]; then
+    one $((rec + ext)) || exit 0
   fi
-  echo $((($2 + it) * MCSWEEPS)) >"$d.plan"
-  /usr/bin/time -a -f "%U %S" -o "$d.time" nice -n 19 "$TS" --tape "examples/$0.tape" -d "$d" \
-      -c "nshell=$1,mcsweeps=$MCSWEEPS,inititer=$2,iterations=$it,random_seed=$5,quiet=true" \
-      >>"$d.log" 2>&1 || echo "scenes.sh: $d stopped (see $d.log)" >&2
-  nice -n 19 "$TS" analyze "$d" >>"$d.log" 2>&1 || echo "scenes.sh: analyze $d failed (see $d.log)" >&2
+  touch "$d.done"
 '
 echo "scenes.sh: $(wc -l <"$jobs") runs, $JOBS at a time, under $WORK"
-EXTEND=0 xargs -P "$JOBS" -L 1 sh -c "$run" <"$jobs"
-echo "scenes.sh: extending the runs that are not steady"
-EXTEND=1 xargs -P "$JOBS" -L 1 sh -c "$run" <"$jobs"
+xargs -P "$JOBS" -L 1 sh -c "$run" <"$jobs"
 "$PYTHON" scripts/scenes_table.py collect --jobs "$jobs" --work "$WORK" --mcsweeps "$MCSWEEPS" \
     --runs "$RUNS" --series "$SERIES"
 table

@@ -18,7 +18,10 @@ trap 'rm -rf "$T"' EXIT
 # nshell 8:  <N> 20, 20, 20: d = 9/11 = 0.818, |d| - 2 s > 0.1818 -> fail: rejected.
 # nshell 6:  two steady seeds of three -> not judged.
 # nshell 9:  only <N> steady (20, 20, 20: fails) -> rejected although the rest is not judged.
-# nshell 7:  only <N> steady (11, 11, 11: passes) -> not judged (the other measures).
+# nshell 7:  only <N> steady (11, 11, 11: passes) -> not judged (the other measures); the judged one passes.
+# nshell 5:  only <N> steady (13, 13, 13: open, as nshell 12) -> not judged; the judged one is open.
+# nshell 20 (larger than REF): <N> 11, 11, 11 as nshell 10 -> passes every measure -> "larger than REF: agrees";
+#   nshell 18: <N> 20, 20, 20 -> "larger than REF: differs".
 # Instructions per sweep: REF 7.5e6, nshell 10 1.5e6 -> speed-up 5.
 python3 - "$T" <<'PY'
 import csv, sys
@@ -47,6 +50,9 @@ for s, v in zip([1, 2, 3], [10, 11, 12]):
     run(6, s, 11, v, "steady" if s < 3 else "unsteady")
     run(9, s, 20, v, "unsteady", "mean_cluster")
     run(7, s, 11, v, "unsteady", "mean_cluster")
+    run(5, s, 13, v, "unsteady", "mean_cluster")
+    run(20, s, 11, v)
+    run(18, s, 20, v)
 run(10, 4, 100, 100, "unsteady")
 with open(t + "/runs.csv", "w", newline="") as f:
     w = csv.DictWriter(f, fieldnames=head, lineterminator="\n")
@@ -76,6 +82,8 @@ def want(ns, key, val, tol=None):
     if not ok:
         fail.append(f"nshell {ns} {key}: {got}, expected {val}")
 want(15, "verdict", "REF")
+want(20, "verdict", "larger than REF: agrees")
+want(18, "verdict", "larger than REF: differs")
 want(10, "verdict", "accepted")
 want(10, "steady_seeds", "3")
 want(10, "mean_cluster_mean", 11.0, 1e-9)
@@ -93,8 +101,11 @@ want(9, "verdict", "rejected")
 want(9, "mean_cluster_k", "3")
 want(9, "lbar_p_verdict", "not judged")
 want(7, "mean_cluster_verdict", "pass")
-if not rows[7]["verdict"].startswith("not judged: largest_share"):
+if rows[7]["verdict"] != "not judged: largest_share, lbar_p, l1_per_n, l2_per_n, l3_per_n with < 3 steady seeds; " \
+        "the judged ones (mean_cluster) pass":
     fail.append(f"nshell 7 verdict: {rows[7]['verdict']}")
+if not rows[5]["verdict"].endswith("; the judged ones (mean_cluster) open"):
+    fail.append(f"nshell 5 verdict: {rows[5]['verdict']}")
 if not rows[6]["verdict"].startswith("not judged"):
     fail.append(f"nshell 6 verdict: {rows[6]['verdict']}, expected not judged")
 # provisional basis: every run with a window, so nshell 10 includes the unsteady <N> = 100
