@@ -158,6 +158,29 @@ static void test_trend_not_steady(void)
     free(x);
 }
 
+/* False alarms on a stationary series in the regime that validation/scenes.sh relies on (docs/scenes.md):
+ * AR(1) with phi = 0.9 (tau 19) over n = 2000 samples, n/tau ~ 105. A stationary series has neither a
+ * transient nor a drift, so every "not steady" is a false alarm. Rules 2 and 4 are 3-sigma tests (0.3 %
+ * each with an exact g, 1.2 of 200 seeds together); the noise of g raises that. Allowed: at most 2.5 %
+ * of 200 seeds (5). Rule 2 without its significance test (any late start rejected) gives 7 here. */
+static void test_stationary_false_alarms(void)
+{
+    const int64_t n = 2000;
+    const int seeds = 200;
+    double *x = malloc((size_t)n * sizeof *x);
+    int bad = 0;
+    for (int s = 0; s < seeds; s++) {
+        ts_rng *r = ts_rng_create(3000 + (uint64_t)s);
+        ar1(r, 0.9, n, x);
+        ts_rng_destroy(r);
+        ts_steady st;
+        CHECK(ts_steady_state(x, n, &st) == 0);
+        if (st.verdict != TS_STEADY) bad++;
+    }
+    CHECK_MSG(bad <= seeds / 40, "%d of %d stationary AR(1) series judged not steady", bad, seeds);
+    free(x);
+}
+
 static void test_edge_cases(void)
 {
     double c[50];
@@ -193,4 +216,4 @@ static void test_edge_cases(void)
 }
 
 TEST_MAIN("timeseries", test_ar1_tau, test_step_transient, test_exponential_transient, test_trend_not_steady,
-          test_edge_cases)
+          test_stationary_false_alarms, test_edge_cases)
