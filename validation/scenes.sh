@@ -6,14 +6,14 @@
 # compared on its steady window. Everything runs under nice -n NICE (default 10), JOBS (default 1)
 # simulations at a time.
 #
-#   validation/scenes.sh           full run (about 65 CPU-minutes of simulation; writes
+#   validation/scenes.sh           full run (about 75 CPU-minutes of simulation, one core; writes
 #                                  validation/results/scenes_runs.csv, scenes_series.csv, then the table)
 #   validation/scenes.sh --speed   instruction counts (valgrind --tool=callgrind) of a fixed short run
 #                                  per nshell -> validation/results/scenes_speed.csv (about 2 CPU-minutes)
 #   validation/scenes.sh --quick   smoke test (nshell 6 and 4, a few thousand sweeps, under
 #                                  $BUILD/scenes-quick/; docs untouched)
 #   validation/scenes.sh --continue  as the full run, but keep the runs already done under $BUILD/scenes-runs
-#                                  (analysed after their last pass: $d.done present)
+#                                  (each taken up where it stands, then extended while not steady)
 #   validation/scenes.sh --table   only redo scenes_summary.csv and the table from the committed CSV
 #
 # Environment: BUILD (build directory, default build-val), JOBS (default 1), NICE (default 10),
@@ -39,21 +39,21 @@ esac
 # iterations, and the extension: a run that `trisurf analyze` does not call steady is continued
 # (docs/restart.md) by that many more recorded iterations and analysed again, once. Each iteration
 # is MCSWEEPS sweeps and writes one snapshot.
-# One scene only (the CPU budget, docs/scenes.md); REF first, then the candidates, then nshell 12 (is
-# REF itself far from a larger mesh?). Relaxation about 10 autocorrelation times of the slowest
-# measure, recording about 100 (the old runs' tau: 2-3 x 10^4 sweeps at nshell 8-10, more at 12).
+# One scene only and REF at nshell 10 (the CPU budget, docs/scenes.md); REF first, then the candidates.
+# Relaxation 2-2.5 x 10^5 sweeps, recorded 2-3 x 10^6 sweeps, then up to EXTMAX extensions of 10^6.
 SCENES="fig2-f1-w1"
 SEEDS="1 2 3"
 MCSWEEPS=2500
 REFN=10
 # nshell:relax_iterations:recorded_iterations:extension_iterations, in the order they run
-PLAN="10:100:1200:400 8:80:1000:400 6:60:800:400 12:120:1200:400"
+PLAN="10:100:1200:400 8:80:1000:400 6:60:800:400"
+EXTMAX=3
 SPEEDN="6 8 10 12 15 30"
 SPEEDSCENES="fig2-f1-w1 fig3e-pearling" # also the scene of the short runs (their table)
 SPEEDSWEEPS=200
 if [ "$mode" = quick ]; then
   OUT=$ROOT/$BUILD/scenes-quick
-  MCSWEEPS=100 REFN=6 PLAN="6:5:30:20 4:5:30:20" SEEDS="1 2" SPEEDN="4 6" SPEEDSWEEPS=20 SPEEDSCENES=$SCENES
+  MCSWEEPS=100 REFN=6 PLAN="6:5:30:20 4:5:30:20" EXTMAX=1 SEEDS="1 2" SPEEDN="4 6" SPEEDSWEEPS=20 SPEEDSCENES=$SCENES
   DOC=$OUT/scenes.md
   mkdir -p "$OUT"
   printf '<!-- scenes-table begin -->\n<!-- scenes-table end -->\n<!-- scenes-tau begin -->\n<!-- scenes-tau end -->\n' >"$DOC"
@@ -117,16 +117,16 @@ for p in $PLAN; do
 done
 CONTINUE=0
 [ "$mode" = continue ] && CONTINUE=1
-export TS WORK MCSWEEPS CONTINUE NICE
+export TS WORK MCSWEEPS CONTINUE NICE EXTMAX
 start=$(date +%s)
 # one run, self-contained so that a stopped plan leaves complete runs: scene nshell relax recorded
-# extension seed ($0 ... $5 below). It runs `recorded` iterations and is analysed; if summary.csv says
-# steady=0 it is continued (docs/restart.md) to recorded + extension iterations and analysed again.
+# extension seed ($0 ... $5 below). It runs `recorded` iterations and is analysed; while summary.csv
+# says steady=0 it is continued (docs/restart.md) by `extension` iterations and analysed again, at
+# most EXTMAX times. With --continue a run already begun is taken up where it stands (its last
+# pass finished or continued, then extended as above).
 run='
   sc=$0 ns=$1 relax=$2 rec=$3 ext=$4 seed=$5
   d=$WORK/$sc-n$ns-s$seed
-  [ "$CONTINUE" = 1 ] && [ -f "$d.done" ] && exit 0
-  rm -rf "$d" "$d.time" "$d.log" "$d.done"
   one() { # $1: recorded iterations
     echo $(((relax + $1) * MCSWEEPS)) >"$d.plan"
     /usr/bin/time -a -f "%U %S" -o "$d.time" nice -n "$NICE" "$TS" --tape "examples/$sc.tape" -d "$d" \
@@ -134,11 +134,20 @@ run='
         >>"$d.log" 2>&1 || { echo "scenes.sh: $d stopped (see $d.log)" >&2; return 1; }
     nice -n "$NICE" "$TS" analyze "$d" >>"$d.log" 2>&1 || { echo "scenes.sh: analyze $d failed (see $d.log)" >&2; return 1; }
   }
-  one "$rec" || exit 0
-  if [ "$(sed -n "2p" "$d/summary.csv" | cut -d, -f3)" = 0 ] && [ "$ext" -gt 0 ]; then
-    one $((rec + ext)) || exit 0
+  steady() { [ -f "$d/summary.csv" ] && [ "$(sed -n "2p" "$d/summary.csv" | cut -d, -f3)" = 1 ]; }
+  if [ "$CONTINUE" = 1 ] && [ -f "$d.plan" ]; then
+    it=$(($(cat "$d.plan") / MCSWEEPS - relax))
+    done_sweeps=$(sed -n "2p" "$d/summary.csv" 2>/dev/null | cut -d, -f1)
+    [ "${done_sweeps:-0}" -ge "$(cat "$d.plan")" ] || one "$it" || exit 0
+  else
+    rm -rf "$d" "$d.time" "$d.log"
+    it=$rec
+    one "$it" || exit 0
   fi
-  touch "$d.done"
+  while ! steady && [ "$it" -lt $((rec + EXTMAX * ext)) ]; do
+    it=$((it + ext))
+    one "$it" || exit 0
+  done
 '
 echo "scenes.sh: $(wc -l <"$jobs") runs, $JOBS at a time, under $WORK"
 xargs -P "$JOBS" -L 1 sh -c "$run" <"$jobs"
