@@ -1,7 +1,7 @@
 #!/bin/sh
 # SPDX-License-Identifier: GPL-3.0-or-later
 # The scene table of docs/scenes.md, at steady state (issue 20): a reduced set of scenes of examples/
-# at REF (nshell 10, cotangent) and at other nshell with the same scheme, 3 seeds each, from relaxed
+# at REF (nshell 10, cotangent) and at other nshell with the same scheme, 4 seeds each, from relaxed
 # starts; every run is analysed by `trisurf analyze` (steady-state detector, docs/analysis.md) and
 # compared on its steady window. Everything runs under nice -n NICE (default 10), JOBS (default 1)
 # simulations at a time.
@@ -42,7 +42,7 @@ esac
 # One scene only and REF at nshell 10 (the CPU budget, docs/scenes.md); REF first, then the candidates.
 # Relaxation 2-2.5 x 10^5 sweeps, recorded 2-3 x 10^6 sweeps, then up to EXTMAX extensions of 10^6.
 SCENES="fig2-f1-w1"
-SEEDS="1 2 3"
+SEEDS="1 2 3 4"
 MCSWEEPS=2500
 REFN=10
 # nshell:relax_iterations:recorded_iterations:extension_iterations, in the order they run
