@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 """The scene table of docs/scenes.md, at steady state (validation/scenes.sh; issue 20).
 
-Two subcommands:
+Three subcommands:
 
   collect  read the run folders of validation/scenes.sh (each analysed by `trisurf analyze`:
            summary.csv, summary.json, analysis.csv; docs/analysis.md) and write
@@ -12,8 +12,12 @@ Two subcommands:
            A run folder without summary.csv is written as status "unfinished".
   table    from scenes_runs.csv (and scenes_speed.csv, the callgrind instruction counts) write
            scenes_summary.csv (one row per scene and candidate nshell) and the text between the
-           markers <!-- scenes-table begin --> and <!-- scenes-table end --> of docs/scenes.md.
-           Deterministic: the same CSV give the same bytes.
+           markers <!-- MARKER begin --> and <!-- MARKER end --> of docs/scenes.md (--marker,
+           default scenes-table). Deterministic: the same CSV give the same bytes. A nshell above
+           REF is judged by the same rule and labelled as a check of REF ("agrees", "differs").
+  tau      from a scenes_series.csv (and its runs file): each run's autocorrelation time over its
+           whole recorded series per measure (Sokal's window, as src/core/timeseries.c), the ratio
+           of the run's length to it, and the detector rules failed; a diagnosis, not a verdict.
 
 The comparison (docs/scenes.md, "How a candidate is judged"): per scene and nshell, the steady-window
 means of the runs that the detector called steady are averaged over seeds; the error of that average
@@ -21,8 +25,9 @@ is the seed-to-seed standard deviation / sqrt(k) (k steady seeds). A candidate's
 from REF is d = (cand - REF) / REF with error s = sqrt(se_cand^2 + se_REF^2) / |REF|. The tolerance
 of a measure is T = max(TOL, 2 cv_REF), cv_REF being REF's seed-to-seed standard deviation over its
 mean: never tighter than the spread of REF's own seeds. Verdict: "pass" if |d| + 2 s <= T, "fail" if
-|d| - 2 s > T, otherwise "open" (the seeds do not resolve it). A candidate is accepted for a scene when
-every tested measure passes and at least 3 seeds of it and of REF are steady. Standard library only.
+|d| - 2 s > T, otherwise "open" (the seeds do not resolve it); "not judged" with fewer than 3 seeds
+of the candidate or of REF steady in that measure. A candidate is accepted for a scene when every
+tested measure passes, rejected when one fails. Standard library only.
 """
 import argparse
 import csv
