@@ -60,33 +60,75 @@ def finite_pos(x):
     return x == x and x > 0 and math.isfinite(x)
 
 
-def plot_energy_vs_cpu(sphere, kappa, colours, out):
-    fig, axes = plt.subplots(1, 2, figsize=(12.5, 5.2))
+def cpu_spread(row, lo_key, hi_key):
+    """(x, lower, upper) of a timing: x the row's point (median if given), lower/upper the distances to
+    the fastest and slowest repeat; (x, 0, 0) when the CSV holds no repeats."""
+    lo, hi = num(row, lo_key), num(row, hi_key)
+    x = num(row, "cpu_median") if finite_pos(num(row, "cpu_median")) else num(row, "cpu_s_per_sweep")
+    if not (finite_pos(lo) and finite_pos(hi)):
+        return x, 0.0, 0.0
+    return x, max(0.0, x - lo), max(0.0, hi - x)
+
+
+def kappa_seed_means(seeds):
+    """per (scheme, nshell, kappa): mean ratio, error of the mean (sd / sqrt(n)), n, mean CPU per sweep and
+    the fastest and slowest block over the runs"""
+    out = {}
+    for key in sorted({(r["scheme"], int(num(r, "nshell")), num(r, "kappa_true")) for r in seeds}):
+        rows = [r for r in seeds if (r["scheme"], int(num(r, "nshell")), num(r, "kappa_true")) == key]
+        ys = [num(r, "ratio") for r in rows]
+        n = len(ys)
+        m = sum(ys) / n
+        sd = math.sqrt(sum((y - m) ** 2 for y in ys) / (n - 1)) if n > 1 else math.nan
+        cpu = sum(num(r, "cpu_s_per_sweep") for r in rows) / n
+        lo = min(num(r, "cpu_block_min") for r in rows)
+        hi = max(num(r, "cpu_block_max") for r in rows)
+        out[key] = (m, sd / math.sqrt(n), n, cpu, lo, hi, [int(num(r, "seed")) for r in rows])
+    return out
+
+
+def plot_energy_vs_cpu(sphere, kappa, seeds, colours, out):
+    fig, axes = plt.subplots(1, 2, figsize=(12.5, 5.6))
     ax = axes[0]
+    nrounds = sorted({int(num(r, "cpu_rounds")) for r in sphere if finite_pos(num(r, "cpu_rounds"))})
     for s, col in colours.items():
         for mesh, (ls, mk) in MESH_STYLE.items():
             rows = sorted((r for r in sphere if r["scheme"] == s and r["mesh"] == mesh), key=lambda r: num(r, "nshell"))
-            pts = [(num(r, "cpu_s_per_sweep"), abs(num(r, "energy_err")), int(num(r, "nshell")), num(r, "energy_err") > 0)
-                   for r in rows]
-            pts = [p for p in pts if finite_pos(p[0]) and finite_pos(p[1])]
+            pts = [(*cpu_spread(r, "cpu_s_per_sweep", "cpu_max"), abs(num(r, "energy_err")), int(num(r, "nshell")),
+                    num(r, "energy_err") > 0) for r in rows]
+            pts = [p for p in pts if finite_pos(p[0]) and finite_pos(p[3])]
             if not pts:
                 continue
             # the line joins |error|; the marker says the sign (filled: E above 8 pi kappa, open: below),
-            # so a curve dipping towards zero is seen as a change of sign, not as an accurate point
-            ax.plot([p[0] for p in pts], [p[1] for p in pts], ls=ls, color=col, label=f"{s}, {mesh} mesh")
-            for x, y, n, pos in pts:
-                ax.plot([x], [y], marker=mk, ms=5, color=col, mfc=col if pos else "white", ls="none")
+            # so a curve dipping towards zero is seen as a change of sign, not as an accurate point; the
+            # horizontal bar spans the fastest to the slowest timing round (the point: the median)
+            ax.plot([p[0] for p in pts], [p[3] for p in pts], ls=ls, color=col, label=f"{s}, {mesh} mesh")
+            for x, elo, ehi, y, n, pos in pts:
+                ax.errorbar([x], [y], xerr=[[elo], [ehi]], marker=mk, ms=5, color=col, mfc=col if pos else "white",
+                            ls="none", capsize=2, elinewidth=0.8)
             if mesh == "regular":
-                for x, y, n, _ in pts:
+                for x, _, _, y, n, _ in pts:
                     ax.annotate(str(n), (x, y), textcoords="offset points", xytext=(4, 4), fontsize=7, color=col)
+    # what kappa's softening means on this axis: an energy built on kappa (E_bend is linear in kappa) is
+    # off by 1 - kappa_fit/kappa, whatever the scheme's geometric error
+    soft = [1 - m for (m, *_rest) in kappa_seed_means(seeds).values()] or \
+           [1 - num(r, "ratio") for r in kappa if int(num(r, "nshell")) == 10]
+    soft = [x for x in soft if finite_pos(x)]
+    if soft:
+        lo, hi = min(soft), max(soft)
+        ax.axhspan(lo, hi if hi > lo else lo * 1.02, color="tab:red", alpha=0.25, lw=0,
+                   label=f"kappa's softening at nshell 10: {100 * lo:.0f}-{100 * hi:.0f} %")
+        ax.text(0.98, math.sqrt(lo * hi), "kappa softening (the model's): the error of any\nphysics built on kappa",
+                transform=ax.get_yaxis_transform(), ha="right", va="center", fontsize=7, color="tab:red")
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("CPU time per sweep [s] (passive vesicle, kappa = 20)")
     ax.set_ylabel("|E_bend / 8 pi kappa - 1| (filled: E > 8 pi kappa, open: <)")
-    ax.set_title("Sphere bending energy (labels: nshell; one timing per point)")
+    rounds = f"{nrounds[0]} timing rounds in alternation" if len(nrounds) == 1 else "one timing per point"
+    ax.set_title(f"Sphere bending energy (labels: nshell; bars: {rounds})", fontsize=10)
     ax.grid(True, which="both", alpha=0.3)
     if ax.lines:
-        ax.legend(fontsize=8)
+        ax.legend(fontsize=7, loc="lower left")
 
     ax = axes[1]
     drawn = False
@@ -102,11 +144,24 @@ def plot_energy_vs_cpu(sphere, kappa, colours, out):
             es = [num(r, "ratio_err") for r in rows]
             if not rows:
                 continue
-            ax.errorbar(xs, ys, yerr=es, color=col, marker=mk, ls="-", capsize=3, label=f"{s}, kappa = {kt:g}")
+            # horizontal bar: the fastest and slowest of the run's blocks of sweeps
+            xe = [[max(0.0, x - num(r, "cpu_block_min")) if finite_pos(num(r, "cpu_block_min")) else 0.0
+                   for r, x in zip(rows, xs)],
+                  [max(0.0, num(r, "cpu_block_max") - x) if finite_pos(num(r, "cpu_block_max")) else 0.0
+                   for r, x in zip(rows, xs)]]
+            ax.errorbar(xs, ys, yerr=es, xerr=xe, color=col, marker=mk, ls="-", capsize=3,
+                        label=f"{s}, kappa = {kt:g} (seed 1, block errors)")
             for r, x, y in zip(rows, xs, ys):
                 ax.annotate(str(int(num(r, "nshell"))), (x, y), textcoords="offset points", xytext=(5, 4),
                             fontsize=7, color=col)
             drawn = True
+    # the mean over independent seeds (error of the mean from their scatter)
+    for (s, ns, kt), (m, em, n, cpu, lo, hi, sds) in kappa_seed_means(seeds).items():
+        col = colours.get(s, "k")
+        ax.errorbar([cpu], [m], yerr=[em], xerr=[[max(0.0, cpu - lo)], [max(0.0, hi - cpu)]], color=col,
+                    marker="*", ms=13, mec="k", ls="none", capsize=4, zorder=5,
+                    label=f"{s}, kappa = {kt:g}, nshell {ns}: mean of {n} seeds ({min(sds)}-{max(sds)})")
+        drawn = True
     ax.axhline(1.0, color="k", lw=0.8)
     # the independent anchor (docs/accuracy.md): the field's simulator, same protocol, nshell 10
     ax.axhspan(0.780 - 0.017, 0.780 + 0.017, color="0.6", alpha=0.35, lw=0,
@@ -117,11 +172,11 @@ def plot_energy_vs_cpu(sphere, kappa, colours, out):
             "(the model's, not the code's)", transform=ax.transAxes, va="bottom", fontsize=8)
     ax.set_xscale("log")
     ax.set_xlabel("CPU time per sweep [s]")
-    ax.set_ylabel("kappa_fit / kappa (Milner-Safran fit, block errors)")
-    ax.set_title("Recovered bending modulus (marker: kappa, labels: nshell)")
+    ax.set_ylabel("kappa_fit / kappa (Milner-Safran fit)")
+    ax.set_title("Recovered bending modulus (marker: kappa, labels: nshell)", fontsize=10)
     ax.grid(True, which="both", alpha=0.3)
     if drawn:
-        ax.legend(fontsize=8)
+        ax.legend(fontsize=7, loc="upper left")
     else:
         ax.text(0.5, 0.5, "no kappa measurement in validation/results/kappa.csv", ha="center",
                 transform=ax.transAxes)
@@ -267,6 +322,7 @@ def main():
     cyl = read_csv(os.path.join(a.results, "cylinder.csv"))
     kappa = read_csv(os.path.join(a.results, "kappa.csv"))
     spec = read_csv(os.path.join(a.results, "kappa_spectrum.csv"))
+    seeds = read_csv(os.path.join(a.results, "kappa_seeds.csv"))
     fail = read_csv(os.path.join(a.results, "failure_map.csv"))
     if not sphere:
         print(f"plot_accuracy: no {os.path.join(a.results, 'sphere.csv')}; run validation/run.sh", file=sys.stderr)
@@ -275,7 +331,7 @@ def main():
     colours = scheme_colours(sphere, cyl, kappa, spec, fail)
     written = []
     p = os.path.join(a.figures, "accuracy_energy_vs_cpu.png")
-    plot_energy_vs_cpu(sphere, kappa, colours, p)
+    plot_energy_vs_cpu(sphere, kappa, seeds, colours, p)
     written.append(p)
     p = os.path.join(a.figures, "accuracy_convergence.png")
     plot_convergence(sphere, cyl, colours, p)

@@ -3,7 +3,7 @@
 # Regenerate every validation CSV (validation/results/) and every chart (docs/figures/) of
 # docs/accuracy.md and docs/validation.md with the settings documented there.
 #
-#   validation/run.sh            full run (about 28 minutes on 2 idle cores; see docs/accuracy.md)
+#   validation/run.sh            full run (about 45 CPU-minutes plus 16 for the kappa seeds; see docs/accuracy.md)
 #   validation/run.sh --quick    smoke test: short runs, CSV and PNG under $BUILD/validation-quick/
 #                                (the committed results are left alone)
 #   validation/run.sh --plot     only redraw the charts from the committed CSV files
@@ -37,11 +37,11 @@ if [ "$mode" = quick ]; then
   RES=$ROOT/$BUILD/validation-quick/results
   FIG=$ROOT/$BUILD/validation-quick/figures
   # sweeps: kappa equil/production, equilibrium equil/production
-  KEQ=2000 KSW=10000 EEQ=2000 ESW=4000 NEST=40 SPHERE_NS=5,8,10,15,20
+  KEQ=2000 KSW=10000 EEQ=2000 ESW=4000 NEST=40 SPHERE_NS=5,8,10,15,20 SEEDS="21 22"
 else
   RES=$ROOT/validation/results
   FIG=$ROOT/docs/figures
-  KEQ=40000 KSW=600000 EEQ=40000 ESW=100000 NEST=400 SPHERE_NS=5,8,10,15,20,30,40,60
+  KEQ=40000 KSW=600000 EEQ=40000 ESW=100000 NEST=400 SPHERE_NS=5,8,10,15,20,30,40,60 SEEDS="21 22 23 24"
 fi
 LOG=$ROOT/$BUILD/validation-logs
 mkdir -p "$RES" "$FIG" "$LOG"
@@ -55,6 +55,20 @@ echo "run.sh: sphere, cylinder, synthetic"
 "$TV" sphere --nshell "$SPHERE_NS" --out "$RES/sphere.csv" 2>"$LOG/sphere.log"
 "$TV" cylinder --out "$RES/cylinder.csv" 2>"$LOG/cylinder.log"
 "$TV" synthetic --out "$RES/synthetic.csv" 2>"$LOG/synthetic.log"
+
+# kappa from independent seeds (the error of the independent anchor's comparison, docs/accuracy.md):
+# cotangent, nshell 10, kappa = 10 and 20, seeds 21-24, the kappa protocol below; one run at a time
+echo "run.sh: kappa seeds (cotangent, kappa 10 and 20, seeds $SEEDS)"
+stmp=$RES/.seeds
+rm -rf "$stmp"
+mkdir -p "$stmp"
+for k in 10 20; do
+  for sd in $SEEDS; do
+    "$TV" kappa --scheme cotangent --kappa "$k" --nshell 10 --equil "$KEQ" --sweeps "$KSW" --seed "$sd" \
+        --out "$stmp/k-$k-$sd.csv" --spectrum "$stmp/s-$k-$sd.csv" 2>"$stmp/k-$k-$sd.log" ||
+      { echo "run.sh: kappa seed run failed; see $stmp/k-$k-$sd.log" >&2; exit 1; }
+  done
+done
 
 # kappa: every scheme of validation/schemes.c at kappa = 10 and 20, nshell 10 (the committed
 # measurement), and the REF cotangent scheme at kappa = 20, nshell 8 and 14 for its
@@ -107,6 +121,11 @@ runs() { # prefix (k: kappa.csv, s: kappa_spectrum.csv): the run files in the or
     if [ "$s" = cotangent ]; then echo "$1-$s-20-n8.csv $1-$s-20-n14.csv"; fi
   done
 }
+(cd "$stmp" && merge $(for k in 10 20; do for sd in $SEEDS; do echo "k-$k-$sd.csv"; done; done)) >"$RES/kappa_seeds.csv"
+(cd "$stmp" && merge $(for k in 10 20; do for sd in $SEEDS; do echo "s-$k-$sd.csv"; done; done)) \
+  >"$RES/kappa_seeds_spectrum.csv"
+cat "$stmp"/*.log >"$LOG/kappa_seeds.log"
+rm -rf "$stmp"
 (cd "$tmp" && merge $(runs k)) >"$RES/kappa.csv"
 (cd "$tmp" && merge $(runs s)) >"$RES/kappa_spectrum.csv"
 cat "$tmp"/*.log >"$LOG/kappa.log"

@@ -236,10 +236,11 @@ static int run_params(const options *o, ts_params *p, int nshell, double kappa, 
  * min_cpu / TIME_ROUNDS seconds of process CPU time each, and a scheme's time is its fastest round.
  * Taking turns gives every scheme the same share of whatever else runs on the machine, and the fastest
  * round drops the rounds that other work slowed down (on a shared machine, single timings of one
- * scheme after the other gave ratios that scattered by up to 2x). Returns 0, or -1 if a vesicle
- * cannot be built. */
+ * scheme after the other gave ratios that scattered by up to 2x). Every round's time per sweep is
+ * also kept (rounds[k * TIME_ROUNDS + round]), so that the CSV can show the spread. Returns 0, or -1
+ * if a vesicle cannot be built. */
 #define TIME_ROUNDS 5
-static int time_per_sweep(const options *o, int nshell, double *cpu)
+static int time_per_sweep(const options *o, int nshell, double *cpu, double *rounds)
 {
     ts_rng *rng[MAX_SCHEMES] = {NULL};
     ts_vesicle v[MAX_SCHEMES];
@@ -247,6 +248,7 @@ static int time_per_sweep(const options *o, int nshell, double *cpu)
     int rc = 0;
     for (int k = 0; k < ts_val_nschemes; k++) {
         cpu[k] = NAN;
+        for (int round = 0; round < TIME_ROUNDS; round++) rounds[k * TIME_ROUNDS + round] = NAN;
         if (!scheme_selected(o, k)) continue;
         ts_params p;
         ts_val_passive_params(&p, nshell, 20.0, ts_val_schemes[k].id);
@@ -268,6 +270,7 @@ static int time_per_sweep(const options *o, int nshell, double *cpu)
                 n++;
                 t = ts_val_cpu_seconds() - t0;
             }
+            rounds[k * TIME_ROUNDS + round] = t / (double)n;
             if (!(t / (double)n >= cpu[k])) cpu[k] = t / (double)n; /* also replaces the initial NAN */
         }
 done:
@@ -315,15 +318,18 @@ static int cmd_sphere(const options *o, FILE *out)
     const int *ns = o->n_nshell ? o->nshell : def;
     const int nns = o->n_nshell ? o->n_nshell : (int)(sizeof def / sizeof def[0]);
     fprintf(out, "scheme,nshell,nv,mesh,R,mean_bond,area_err,volume_err,energy_err,energy_c0_err,h_max_err,"
-                 "h_rms_err,obtuse_frac,flips_accepted,folded,valence_min,valence_max,cpu_s_per_sweep,ns_per_vertex_sweep\n");
+                 "h_rms_err,obtuse_frac,flips_accepted,folded,valence_min,valence_max,cpu_s_per_sweep,ns_per_vertex_sweep,"
+                 "cpu_rounds,cpu_median,cpu_max\n");
     /* the timings first, all schemes of one nshell side by side (see time_per_sweep) */
     double cpu_all[MAX_LIST * MAX_SCHEMES]; /* nns <= MAX_LIST (parse_list_i; def has 8) */
+    double rounds_all[MAX_LIST * MAX_SCHEMES * TIME_ROUNDS];
     if (ts_val_nschemes > MAX_SCHEMES) {
         fprintf(stderr, "ts_validate: schemes.c lists more schemes than enum ts_scheme has\n");
         return 1;
     }
     for (int q = 0; q < nns; q++) {
-        if (time_per_sweep(o, ns[q], cpu_all + (size_t)q * MAX_SCHEMES) != 0) {
+        if (time_per_sweep(o, ns[q], cpu_all + (size_t)q * MAX_SCHEMES,
+                           rounds_all + (size_t)q * MAX_SCHEMES * TIME_ROUNDS) != 0) {
             fprintf(stderr, "ts_validate: cannot build the timing vesicles (nshell %d)\n", ns[q]);
             return 1;
         }
@@ -338,6 +344,15 @@ static int cmd_sphere(const options *o, FILE *out)
         for (int q = 0; q < nns; q++) {
             const int nshell = ns[q];
             const double cpu = cpu_all[(size_t)q * MAX_SCHEMES + (size_t)k];
+            /* median and slowest of the rounds (the fastest is cpu) */
+            double rs[TIME_ROUNDS];
+            memcpy(rs, rounds_all + ((size_t)q * MAX_SCHEMES + (size_t)k) * TIME_ROUNDS, sizeof rs);
+            for (int i = 1; i < TIME_ROUNDS; i++)
+                for (int j = i; j > 0 && rs[j] < rs[j - 1]; j--) {
+                    double t = rs[j];
+                    rs[j] = rs[j - 1], rs[j - 1] = t;
+                }
+            const double cpu_med = rs[TIME_ROUNDS / 2], cpu_max = rs[TIME_ROUNDS - 1];
             for (int variant = 0; variant < 3; variant++) {
                 static const char *const vname[] = {"regular", "thermal", "random"};
                 ts_params p;
@@ -371,10 +386,11 @@ static int cmd_sphere(const options *o, FILE *out)
                 const double obtuse = (double)ts_val_obtuse_triangles(&v) / v.m.nt;
                 sphere_row r;
                 sphere_errors(&v, R, &r);
-                fprintf(out, "%s,%d,%d,%s,%.6f,%.6f,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.4f,%lld,%d,%d,%d,%.6e,%.1f\n",
+                fprintf(out, "%s,%d,%d,%s,%.6f,%.6f,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.4f,%lld,%d,%d,%d,%.6e,%.1f,%d,%.6e,%.6e\n",
                         sc->name, nshell, (int)v.m.nv, vname[variant], R, ts_val_mean_bond(&v), r.area, r.volume,
                         r.energy, r.energy_c0, r.hmax, r.hrms, obtuse, (long long)st.flips_accepted,
-                        (int)st.folded_after, st.valence_min, st.valence_max, cpu, 1e9 * cpu / v.m.nv);
+                        (int)st.folded_after, st.valence_min, st.valence_max, cpu, 1e9 * cpu / v.m.nv, TIME_ROUNDS,
+                        cpu_med, cpu_max);
                 fflush(out);
                 fprintf(stderr, "sphere %s nshell %d %s: E err %.3e, E(c0) err %.3e, max|HR-1| %.3e, obtuse %.3f, "
                                 "folded %d, %.3g s/sweep\n",
@@ -559,7 +575,8 @@ static int kappa_one(const options *o, const ts_val_scheme *sc, double kappa_in,
     ts_rng *rng = NULL;
     ts_vesicle v;
     bool have_v = false;
-    double *P = NULL, *ulm = NULL, *series = NULL, *mean = NULL, *bm = NULL, *bk = NULL, *bb = NULL, *bP = NULL;
+    double *P = NULL, *ulm = NULL, *series = NULL, *mean = NULL, *bm = NULL, *bk = NULL, *bb = NULL, *bP = NULL,
+           *tcum = NULL;
     ts_params p;
     if (run_params(o, &p, nshell, kappa_in, sc->id) != 0) goto done;
     /* the membrane's modulus (species 0 of a tape; p.kappa of the built-in parameters) */
@@ -583,7 +600,8 @@ static int kappa_one(const options *o, const ts_val_scheme *sc, double kappa_in,
     bk = calloc((size_t)o->blocks, sizeof *bk);
     bb = calloc((size_t)o->blocks, sizeof *bb);
     bP = calloc((size_t)o->blocks * (size_t)(lmax + 1), sizeof *bP);
-    if (!P || !ulm || !series || !mean || !bm || !bk || !bb || !bP) {
+    tcum = calloc((size_t)ns, sizeof *tcum);
+    if (!P || !ulm || !series || !mean || !bm || !bk || !bb || !bP || !tcum) {
         fprintf(stderr, "ts_validate: out of memory\n");
         goto done;
     }
@@ -604,6 +622,7 @@ static int kappa_one(const options *o, const ts_val_scheme *sc, double kappa_in,
             sumR += R;
             ts_val_power(lmax, ulm, P + (size_t)got * (lmax + 1));
             series[got] = P[(size_t)got * (lmax + 1) + 2];
+            tcum[got] = tcpu; /* CPU of the sweeps up to this sample, for the per-block timings */
             if (trace) {
                 const double *pl = P + (size_t)got * (lmax + 1);
                 double rv = v.volume / (4 * PI / 3 * pow(v.total_area / (4 * PI), 1.5));
@@ -640,14 +659,22 @@ static int kappa_one(const options *o, const ts_val_scheme *sc, double kappa_in,
         sk += kb, skk += kb * kb, sb += b, sbb += b * b, ss += b / kb, sss += (b / kb) * (b / kb);
     }
     const double nb = o->blocks;
+    /* CPU per sweep of each block of sweeps (the repeats of this run's timing): fastest and slowest */
+    double cpu_bmin = NAN, cpu_bmax = NAN;
+    for (int bl = 0; bl < o->blocks && per > 0; bl++) {
+        const double t = (tcum[(bl + 1) * per - 1] - (bl > 0 ? tcum[bl * per - 1] : 0)) / (double)(per * every);
+        if (!(t >= cpu_bmin)) cpu_bmin = t;
+        if (!(t <= cpu_bmax)) cpu_bmax = t;
+    }
     double kerr = sqrt(fmax(0, (skk - sk * sk / nb) / (nb - 1)) / nb);
     double berr = sqrt(fmax(0, (sbb - sb * sb / nb) / (nb - 1)) / nb);
     double serr = sqrt(fmax(0, (sss - ss * ss / nb) / (nb - 1)) / nb);
     double tau = ts_val_tau_int(series, (size_t)got) * (double)every;
-    fprintf(out, "%s,%d,%d,%g,%ld,%ld,%ld,%ld,%d,%d,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.1f,%.5f,%.5f,%.5f,%.6e,%llu\n",
+    fprintf(out, "%s,%d,%d,%g,%ld,%ld,%ld,%ld,%d,%d,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.1f,%.5f,%.5f,%.5f,%.6e,%llu,"
+                 "%.6e,%.6e\n",
             sc->name, nshell_run, (int)v.m.nv, kappa, sweeps, equil, every, got, lmin, lmax, kfit, kerr, kfit / kappa,
             kerr / kappa, bfit, berr, bfit / kfit, serr, tau, sumR / (double)got, acc_v, acc_f,
-            tcpu / (double)(ns * every), (unsigned long long)o->seed);
+            tcpu / (double)(ns * every), (unsigned long long)o->seed, cpu_bmin, cpu_bmax);
     fflush(out);
     fprintf(stderr, "kappa %s k=%g nshell %d: kappa_fit = %.3f +- %.3f (ratio %.3f +- %.3f), sigmabar %.2f, "
                     "tau(P2) %.0f sweeps\n",
@@ -662,14 +689,14 @@ static int kappa_one(const options *o, const ts_val_scheme *sc, double kappa_in,
             double perr = sqrt(fmax(0, (s2 - s1 * s1 / nb) / (nb - 1)) / nb);
             double X = (double)(l - 1) * l * (l + 1) * (l + 2), Z = (double)(l - 1) * (l + 2);
             double fit = kfit * X + bfit * Z;
-            fprintf(spec, "%s,%d,%g,%d,%.6e,%.6e,%.6e,%.6e,%.5f\n", sc->name, nshell_run, kappa, l, mean[l], perr,
-                    mean[l] > 0 ? 1 / mean[l] : NAN, fit, l >= 2 ? mean[l] * fit : NAN);
+            fprintf(spec, "%s,%d,%g,%d,%.6e,%.6e,%.6e,%.6e,%.5f,%llu\n", sc->name, nshell_run, kappa, l, mean[l], perr,
+                    mean[l] > 0 ? 1 / mean[l] : NAN, fit, l >= 2 ? mean[l] * fit : NAN, (unsigned long long)o->seed);
         }
         fflush(spec);
     }
     rc = 0;
 done:
-    free(mean), free(bm), free(bk), free(bb), free(bP), free(P), free(ulm), free(series);
+    free(mean), free(bm), free(bk), free(bb), free(bP), free(P), free(ulm), free(series), free(tcum);
     if (have_v) ts_vesicle_free(&v);
     ts_rng_destroy(rng);
     return rc;
@@ -689,7 +716,7 @@ static int cmd_kappa(const options *o, FILE *out)
             fprintf(stderr, "ts_validate: cannot write %s: %s\n", o->spectrum, strerror(errno));
             goto done;
         }
-        fprintf(spec, "scheme,nshell,kappa_true,l,P,P_err,inv_P,inv_P_fit,equipartition\n");
+        fprintf(spec, "scheme,nshell,kappa_true,l,P,P_err,inv_P,inv_P_fit,equipartition,seed\n");
     }
     if (o->trace) {
         trace = fopen(o->trace, "w");
@@ -700,7 +727,8 @@ static int cmd_kappa(const options *o, FILE *out)
         fprintf(trace, "scheme,kappa_true,sweep,area,volume,reduced_volume,R,P2,P3,P4,P5,P6\n");
     }
     fprintf(out, "scheme,nshell,nv,kappa_true,sweeps,equil,every,nsamples,lmin,lmax,kappa_fit,kappa_err,ratio,ratio_err,"
-                 "b_fit,b_err,sigma_bar,sigma_bar_err,tau_P2_sweeps,mean_R,acc_vertex,acc_flip,cpu_s_per_sweep,seed\n");
+                 "b_fit,b_err,sigma_bar,sigma_bar_err,tau_P2_sweeps,mean_R,acc_vertex,acc_flip,cpu_s_per_sweep,seed,"
+                 "cpu_block_min,cpu_block_max\n");
     for (int k = 0; k < ts_val_nschemes; k++) {
         if (!scheme_selected(o, k)) continue;
         for (int q = 0; q < nk; q++)

@@ -16,7 +16,11 @@
  *    test requires |kappa_fit / kappa - 0.780| < 4 sqrt(0.037^2 + 0.017^2) = 0.163 and
  *    |kappa_l / kappa - anchor_l| < 0.04 (3 times the l = 5 scatter, plus the anchor's rounding). The wrong temperature
  *    (exp(-0.75 dE)) gives about 0.56 and per mode 0.6; a 10 % error of kappa in the energy moves
- *    kappa_l / kappa by about 0.08.
+ *    kappa_l / kappa by about 0.08;
+ *  - kappa10_recovery: the same at kappa = 10 against the field's 0.737 +- 0.013 (no per-mode anchor
+ *    at kappa 10): one run of this protocol scatters by sd 0.030 (seeds 11-15, docs/accuracy.md), so
+ *    |kappa_fit / kappa - 0.737| < 4 sqrt(0.030^2 + 0.013^2) = 0.131. With exp(-0.75 dE) it gives
+ *    0.53 (docs/validation.md).
  * The linking of this test to validation/'s helpers is set up in validation/CMakeLists.txt. */
 #include <math.h>
 #include <stdio.h>
@@ -112,9 +116,12 @@ static void synthetic_ensemble(void)
     }
 }
 
-static void kappa_recovery(void)
+/* A passive vesicle at this kappa, nshell 10, seed 1, from the bipyramid, 40 000 + 200 000 sweeps:
+ * kappa_fit / kappa against the anchor (anchor +- anchor_err) within 4 sqrt(anchor_err^2 + seed_sd^2),
+ * seed_sd the seed scatter of one run of this protocol; per mode (anchor_l non-NULL) kappa_l / kappa
+ * at l = 5, 6, 7 within 0.04 of anchor_l[l]. */
+static void recover(double kappa, double anchor, double anchor_err, double seed_sd, const double *anchor_l)
 {
-    const double kappa = 20.0;
     const int lmax = 7, every = 10;
     const long equil = 40000, sweeps = 200000, ns = sweeps / every;
     const int nblocks = 8;
@@ -147,16 +154,12 @@ static void kappa_recovery(void)
         s1 += kb[bl], s2 += kb[bl] * kb[bl];
     }
     double err = sqrt(fmax(0, (s2 - s1 * s1 / nblocks) / (nblocks - 1)) / nblocks);
-    fprintf(stderr, "  kappa 20, nshell 10, %ld sweeps: kappa_fit / kappa = %.3f +- %.3f, sigmabar %.2f\n", sweeps,
-            k / kappa, err / kappa, b / k);
-    /* the anchor (the field's simulator, same protocol with 600 000 sweeps) and this protocol's seed
-     * scatter (docs/accuracy.md) */
-    const double anchor = 0.780, anchor_err = 0.017, seed_sd = 0.037;
+    fprintf(stderr, "  kappa %g, nshell 10, %ld sweeps: kappa_fit / kappa = %.3f +- %.3f, sigmabar %.2f\n", kappa,
+            sweeps, k / kappa, err / kappa, b / k);
     const double tol = 4 * sqrt(anchor_err * anchor_err + seed_sd * seed_sd);
-    CHECK_MSG(fabs(k / kappa - anchor) < tol, "kappa_fit / kappa = %.3f, anchor %.3f +- %.3f (tolerance %.3f)", k / kappa,
-              anchor, anchor_err, tol);
-    static const double anchor_l[8] = {0, 0, 0, 0, 0, 0.82, 0.79, 0.76};
-    for (int l = 5; l <= 7; l++) {
+    CHECK_MSG(fabs(k / kappa - anchor) < tol, "kappa %g: kappa_fit / kappa = %.3f, anchor %.3f +- %.3f (tolerance %.3f)",
+              kappa, k / kappa, anchor, anchor_err, tol);
+    for (int l = 5; anchor_l && l <= 7; l++) {
         const double kl = 1.0 / (mean[l] * (l - 1) * (l + 2) * l * (l + 1)) / kappa;
         fprintf(stderr, "  per mode: kappa_%d / kappa = %.3f, anchor %.2f\n", l, kl, anchor_l[l]);
         CHECK_MSG(fabs(kl - anchor_l[l]) < 0.04, "kappa_%d / kappa = %.3f, anchor %.2f", l, kl, anchor_l[l]);
@@ -166,4 +169,17 @@ static void kappa_recovery(void)
     ts_rng_destroy(rng);
 }
 
-TEST_MAIN("slow_kappa", synthetic_coefficients, fit_exact, synthetic_ensemble, kappa_recovery)
+/* the anchors (the field's simulator, same protocol with 600 000 sweeps) and this protocol's seed
+ * scatter (docs/accuracy.md) */
+static void kappa_recovery(void)
+{
+    static const double anchor_l[8] = {0, 0, 0, 0, 0, 0.82, 0.79, 0.76};
+    recover(20.0, 0.780, 0.017, 0.037, anchor_l);
+}
+
+static void kappa10_recovery(void)
+{
+    recover(10.0, 0.737, 0.013, 0.030, NULL);
+}
+
+TEST_MAIN("slow_kappa", synthetic_coefficients, fit_exact, synthetic_ensemble, kappa_recovery, kappa10_recovery)
