@@ -168,8 +168,13 @@ def plot_energy_vs_cpu(sphere, kappa, seeds, colours, out):
                label="field's simulator, kappa = 20: 0.780 +- 0.017")
     ax.axhspan(0.737 - 0.013, 0.737 + 0.013, color="0.8", alpha=0.5, lw=0,
                label="field's simulator, kappa = 10: 0.737 +- 0.013")
-    ax.text(0.02, 0.03, "kappa_fit/kappa = 0.72-0.82: physics built on kappa\ncarries this 20-25 % softening "
-            "(the model's, not the code's)", transform=ax.transAxes, va="bottom", fontsize=8)
+    means = kappa_seed_means(seeds)
+    if means:
+        txt = "\n".join(f"kappa = {k:g}: {m:.3f} +- {em:.3f}" for (_, _, k), (m, em, *_r) in means.items())
+        ax.text(0.98, 0.66, f"seed means (cotangent, nshell 10):\n{txt}\n"
+                f"physics built on kappa carries this\n{100 * (1 - max(v[0] for v in means.values())):.0f}-"
+                f"{100 * (1 - min(v[0] for v in means.values())):.0f} % softening (the model's,\nshared with the "
+                "field's simulator)", transform=ax.transAxes, va="top", ha="right", fontsize=7.5)
     ax.set_xscale("log")
     ax.set_xlabel("CPU time per sweep [s]")
     ax.set_ylabel("kappa_fit / kappa (Milner-Safran fit)")
@@ -232,10 +237,35 @@ def plot_convergence(sphere, cyl, colours, out):
     plt.close(fig)
 
 
-def plot_spectrum(spec, colours, out):
+# the field's simulator, per mode (docs/accuracy.md, "kappa against an independent anchor"): kappa = 20,
+# nshell 10, l = 5, 6, 7
+FIELD_KAPPA_L = {(20.0, 10): {5: 0.82, 6: 0.79, 7: 0.76}}
+
+
+def seed_mode_means(seeds_spec):
+    """per (scheme, nshell, kappa): {l: (mean kappa_l / kappa over the seeds, sd)}"""
+    acc = {}
+    for r in seeds_spec:
+        l = int(r["l"])
+        if l < 2 or not num(r, "P") > 0:
+            continue
+        k = num(r, "kappa_true")
+        key = (r["scheme"], int(r["nshell"]), k)
+        acc.setdefault(key, {}).setdefault(l, []).append(1.0 / (num(r, "P") * k * (l - 1) * l * (l + 1) * (l + 2)))
+    out = {}
+    for key, per in acc.items():
+        out[key] = {}
+        for l, ys in per.items():
+            m = sum(ys) / len(ys)
+            sd = math.sqrt(sum((y - m) ** 2 for y in ys) / (len(ys) - 1)) if len(ys) > 1 else 0.0
+            out[key][l] = (m, sd, len(ys))
+    return out
+
+
+def plot_spectrum(spec, seeds_spec, colours, out):
     """kappa_l / kappa = 1 / (<u_l^2> kappa (l-1) l (l+1) (l+2)) per mode (sigmabar = 0 reading), against l
     and against l / sqrt(N): 1 where the spectrum follows Milner-Safran with the input kappa."""
-    fig, axes = plt.subplots(1, 2, figsize=(12.5, 5))
+    fig, axes = plt.subplots(1, 2, figsize=(12.5, 6.6))
     groups = sorted({(r["scheme"], int(r["nshell"]), float(r["kappa_true"])) for r in spec})
     cycle = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     schemes = sorted({g[0] for g in groups})
@@ -259,17 +289,35 @@ def plot_spectrum(spec, colours, out):
         axes[0].errorbar(ls, ys, yerr=es, marker="os^Dv<>p"[gi % 8], capsize=3, color=col, ls=style, label=lab)
         axes[1].errorbar([l / math.sqrt(nv) for l in ls], ys, yerr=es, marker="os^Dv<>p"[gi % 8], capsize=3,
                          color=col, ls=style, label=lab)
+    # the mean over independent seeds (bars: the sd of one run) and the field's simulator per mode
+    for (s, ns, k), per in sorted(seed_mode_means(seeds_spec).items()):
+        nv = 5 * ns * ns + 2
+        ls = sorted(per)
+        n = per[ls[0]][2]
+        lab = f"{s}, nshell {ns}, kappa = {k:g}: mean of {n} seeds (bars: sd of one run)"
+        for ax, xs in ((axes[0], ls), (axes[1], [l / math.sqrt(nv) for l in ls])):
+            ax.errorbar(xs, [per[l][0] for l in ls], yerr=[per[l][1] for l in ls], marker="*", ms=11, mec="k",
+                        mfc="gold" if k == 20 else "white", color="k", ls="-", lw=0.8, capsize=3, label=lab,
+                        zorder=5)
+    for (k, ns), per in FIELD_KAPPA_L.items():
+        nv = 5 * ns * ns + 2
+        ls = sorted(per)
+        lab = f"field's simulator, nshell {ns}, kappa = {k:g}"
+        for ax, xs in ((axes[0], ls), (axes[1], [l / math.sqrt(nv) for l in ls])):
+            ax.plot(xs, [per[l] for l in ls], ls="none", marker="s", ms=13, mfc="none", mew=2, color="tab:red",
+                    label=lab, zorder=6)
     for ax, xl in zip(axes, ("l", "l / sqrt(N)")):
         ax.axhline(1.0, color="k", lw=0.8)
         ax.set_xlabel(xl)
         ax.set_ylabel("kappa_l / kappa = 1 / (<u_lm^2> kappa (l-1) l (l+1) (l+2))")
-        ax.set_ylim(0, 1.3)
+        ax.set_ylim(0.4, 1.3)
         ax.grid(True, alpha=0.3)
-        if groups:
-            ax.legend(fontsize=8, loc="lower left")
+    if groups or seeds_spec:
+        h, lab = axes[0].get_legend_handles_labels()
+        fig.legend(h, lab, fontsize=7.5, loc="lower center", ncol=3, frameon=False)
     axes[0].set_title("Per-mode bending modulus (sigmabar = 0 reading)")
     axes[1].set_title("The same against the mode's scale relative to the mesh")
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.2, 1, 1))
     fig.savefig(out, dpi=110)
     plt.close(fig)
 
@@ -323,6 +371,7 @@ def main():
     kappa = read_csv(os.path.join(a.results, "kappa.csv"))
     spec = read_csv(os.path.join(a.results, "kappa_spectrum.csv"))
     seeds = read_csv(os.path.join(a.results, "kappa_seeds.csv"))
+    seeds_spec = read_csv(os.path.join(a.results, "kappa_seeds_spectrum.csv"))
     fail = read_csv(os.path.join(a.results, "failure_map.csv"))
     if not sphere:
         print(f"plot_accuracy: no {os.path.join(a.results, 'sphere.csv')}; run validation/run.sh", file=sys.stderr)
@@ -338,7 +387,7 @@ def main():
     written.append(p)
     if spec:
         p = os.path.join(a.figures, "kappa_spectrum.png")
-        plot_spectrum(spec, colours, p)
+        plot_spectrum(spec, seeds_spec, colours, p)
         written.append(p)
     if fail:
         p = os.path.join(a.figures, "failure_map.png")

@@ -3,7 +3,7 @@
 # Regenerate every validation CSV (validation/results/) and every chart (docs/figures/) of
 # docs/accuracy.md and docs/validation.md with the settings documented there.
 #
-#   validation/run.sh            full run (about 45 CPU-minutes plus 16 for the kappa seeds; see docs/accuracy.md)
+#   validation/run.sh            full run (about 43 CPU-minutes, the kappa seeds included; docs/accuracy.md)
 #   validation/run.sh --quick    smoke test: short runs, CSV and PNG under $BUILD/validation-quick/
 #                                (the committed results are left alone)
 #   validation/run.sh --plot     only redraw the charts from the committed CSV files
