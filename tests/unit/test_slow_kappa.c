@@ -20,7 +20,8 @@
  *  - kappa10_recovery: the same at kappa = 10 against the field's 0.737 +- 0.013 (no per-mode anchor
  *    at kappa 10): one run of this protocol scatters by sd 0.030 (seeds 11-15, docs/accuracy.md), so
  *    |kappa_fit / kappa - 0.737| < 4 sqrt(0.030^2 + 0.013^2) = 0.131. With exp(-0.75 dE) it gives
- *    0.53 (docs/validation.md).
+ *    0.527 and fails (docs/validation.md); a 10 % error of kappa (about 0.07) stays inside this
+ *    window, which only the per-mode checks at kappa 20 catch.
  * The linking of this test to validation/'s helpers is set up in validation/CMakeLists.txt. */
 #include <math.h>
 #include <stdio.h>
