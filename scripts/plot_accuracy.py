@@ -60,33 +60,75 @@ def finite_pos(x):
     return x == x and x > 0 and math.isfinite(x)
 
 
-def plot_energy_vs_cpu(sphere, kappa, colours, out):
-    fig, axes = plt.subplots(1, 2, figsize=(12.5, 5.2))
+def cpu_spread(row, lo_key, hi_key):
+    """(x, lower, upper) of a timing: x the row's point (median if given), lower/upper the distances to
+    the fastest and slowest repeat; (x, 0, 0) when the CSV holds no repeats."""
+    lo, hi = num(row, lo_key), num(row, hi_key)
+    x = num(row, "cpu_median") if finite_pos(num(row, "cpu_median")) else num(row, "cpu_s_per_sweep")
+    if not (finite_pos(lo) and finite_pos(hi)):
+        return x, 0.0, 0.0
+    return x, max(0.0, x - lo), max(0.0, hi - x)
+
+
+def kappa_seed_means(seeds):
+    """per (scheme, nshell, kappa): mean ratio, error of the mean (sd / sqrt(n)), n, mean CPU per sweep and
+    the fastest and slowest block over the runs"""
+    out = {}
+    for key in sorted({(r["scheme"], int(num(r, "nshell")), num(r, "kappa_true")) for r in seeds}):
+        rows = [r for r in seeds if (r["scheme"], int(num(r, "nshell")), num(r, "kappa_true")) == key]
+        ys = [num(r, "ratio") for r in rows]
+        n = len(ys)
+        m = sum(ys) / n
+        sd = math.sqrt(sum((y - m) ** 2 for y in ys) / (n - 1)) if n > 1 else math.nan
+        cpu = sum(num(r, "cpu_s_per_sweep") for r in rows) / n
+        lo = min(num(r, "cpu_block_min") for r in rows)
+        hi = max(num(r, "cpu_block_max") for r in rows)
+        out[key] = (m, sd / math.sqrt(n), n, cpu, lo, hi, [int(num(r, "seed")) for r in rows])
+    return out
+
+
+def plot_energy_vs_cpu(sphere, kappa, seeds, colours, out):
+    fig, axes = plt.subplots(1, 2, figsize=(12.5, 5.6))
     ax = axes[0]
+    nrounds = sorted({int(num(r, "cpu_rounds")) for r in sphere if finite_pos(num(r, "cpu_rounds"))})
     for s, col in colours.items():
         for mesh, (ls, mk) in MESH_STYLE.items():
             rows = sorted((r for r in sphere if r["scheme"] == s and r["mesh"] == mesh), key=lambda r: num(r, "nshell"))
-            pts = [(num(r, "cpu_s_per_sweep"), abs(num(r, "energy_err")), int(num(r, "nshell")), num(r, "energy_err") > 0)
-                   for r in rows]
-            pts = [p for p in pts if finite_pos(p[0]) and finite_pos(p[1])]
+            pts = [(*cpu_spread(r, "cpu_s_per_sweep", "cpu_max"), abs(num(r, "energy_err")), int(num(r, "nshell")),
+                    num(r, "energy_err") > 0) for r in rows]
+            pts = [p for p in pts if finite_pos(p[0]) and finite_pos(p[3])]
             if not pts:
                 continue
             # the line joins |error|; the marker says the sign (filled: E above 8 pi kappa, open: below),
-            # so a curve dipping towards zero is seen as a change of sign, not as an accurate point
-            ax.plot([p[0] for p in pts], [p[1] for p in pts], ls=ls, color=col, label=f"{s}, {mesh} mesh")
-            for x, y, n, pos in pts:
-                ax.plot([x], [y], marker=mk, ms=5, color=col, mfc=col if pos else "white", ls="none")
+            # so a curve dipping towards zero is seen as a change of sign, not as an accurate point; the
+            # horizontal bar spans the fastest to the slowest timing round (the point: the median)
+            ax.plot([p[0] for p in pts], [p[3] for p in pts], ls=ls, color=col, label=f"{s}, {mesh} mesh")
+            for x, elo, ehi, y, n, pos in pts:
+                ax.errorbar([x], [y], xerr=[[elo], [ehi]], marker=mk, ms=5, color=col, mfc=col if pos else "white",
+                            ls="none", capsize=2, elinewidth=0.8)
             if mesh == "regular":
-                for x, y, n, _ in pts:
+                for x, _, _, y, n, _ in pts:
                     ax.annotate(str(n), (x, y), textcoords="offset points", xytext=(4, 4), fontsize=7, color=col)
+    # what kappa's softening means on this axis: an energy built on kappa (E_bend is linear in kappa) is
+    # off by 1 - kappa_fit/kappa, whatever the scheme's geometric error
+    soft = [1 - m for (m, *_rest) in kappa_seed_means(seeds).values()] or \
+           [1 - num(r, "ratio") for r in kappa if int(num(r, "nshell")) == 10]
+    soft = [x for x in soft if finite_pos(x)]
+    if soft:
+        lo, hi = min(soft), max(soft)
+        ax.axhspan(lo, hi if hi > lo else lo * 1.02, color="tab:red", alpha=0.25, lw=0,
+                   label=f"kappa's softening at nshell 10: {100 * lo:.0f}-{100 * hi:.0f} %")
+        ax.text(0.98, math.sqrt(lo * hi), "kappa softening (the model's): the error of any\nphysics built on kappa",
+                transform=ax.get_yaxis_transform(), ha="right", va="center", fontsize=7, color="tab:red")
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("CPU time per sweep [s] (passive vesicle, kappa = 20)")
     ax.set_ylabel("|E_bend / 8 pi kappa - 1| (filled: E > 8 pi kappa, open: <)")
-    ax.set_title("Sphere bending energy (labels: nshell; one timing per point)")
+    rounds = f"{nrounds[0]} timing rounds in alternation" if len(nrounds) == 1 else "one timing per point"
+    ax.set_title(f"Sphere bending energy (labels: nshell; bars: {rounds})", fontsize=10)
     ax.grid(True, which="both", alpha=0.3)
     if ax.lines:
-        ax.legend(fontsize=8)
+        ax.legend(fontsize=7, loc="lower left")
 
     ax = axes[1]
     drawn = False
@@ -102,26 +144,44 @@ def plot_energy_vs_cpu(sphere, kappa, colours, out):
             es = [num(r, "ratio_err") for r in rows]
             if not rows:
                 continue
-            ax.errorbar(xs, ys, yerr=es, color=col, marker=mk, ls="-", capsize=3, label=f"{s}, kappa = {kt:g}")
+            # horizontal bar: the fastest and slowest of the run's blocks of sweeps
+            xe = [[max(0.0, x - num(r, "cpu_block_min")) if finite_pos(num(r, "cpu_block_min")) else 0.0
+                   for r, x in zip(rows, xs)],
+                  [max(0.0, num(r, "cpu_block_max") - x) if finite_pos(num(r, "cpu_block_max")) else 0.0
+                   for r, x in zip(rows, xs)]]
+            ax.errorbar(xs, ys, yerr=es, xerr=xe, color=col, marker=mk, ls="-", capsize=3,
+                        label=f"{s}, kappa = {kt:g} (seed 1, block errors)")
             for r, x, y in zip(rows, xs, ys):
                 ax.annotate(str(int(num(r, "nshell"))), (x, y), textcoords="offset points", xytext=(5, 4),
                             fontsize=7, color=col)
             drawn = True
+    # the mean over independent seeds (error of the mean from their scatter)
+    for (s, ns, kt), (m, em, n, cpu, lo, hi, sds) in kappa_seed_means(seeds).items():
+        col = colours.get(s, "k")
+        ax.errorbar([cpu], [m], yerr=[em], xerr=[[max(0.0, cpu - lo)], [max(0.0, hi - cpu)]], color=col,
+                    marker="*", ms=13, mec="k", ls="none", capsize=4, zorder=5,
+                    label=f"{s}, kappa = {kt:g}, nshell {ns}: mean of {n} seeds ({min(sds)}-{max(sds)})")
+        drawn = True
     ax.axhline(1.0, color="k", lw=0.8)
     # the independent anchor (docs/accuracy.md): the field's simulator, same protocol, nshell 10
     ax.axhspan(0.780 - 0.017, 0.780 + 0.017, color="0.6", alpha=0.35, lw=0,
                label="field's simulator, kappa = 20: 0.780 +- 0.017")
     ax.axhspan(0.737 - 0.013, 0.737 + 0.013, color="0.8", alpha=0.5, lw=0,
                label="field's simulator, kappa = 10: 0.737 +- 0.013")
-    ax.text(0.02, 0.03, "kappa_fit/kappa = 0.72-0.82: physics built on kappa\ncarries this 20-25 % softening "
-            "(the model's, not the code's)", transform=ax.transAxes, va="bottom", fontsize=8)
+    means = kappa_seed_means(seeds)
+    if means:
+        txt = "\n".join(f"kappa = {k:g}: {m:.3f} +- {em:.3f}" for (_, _, k), (m, em, *_r) in means.items())
+        ax.text(0.98, 0.66, f"seed means (cotangent, nshell 10):\n{txt}\n"
+                f"physics built on kappa carries this\n{100 * (1 - max(v[0] for v in means.values())):.0f}-"
+                f"{100 * (1 - min(v[0] for v in means.values())):.0f} % softening (the model's,\nshared with the "
+                "field's simulator)", transform=ax.transAxes, va="top", ha="right", fontsize=7.5)
     ax.set_xscale("log")
     ax.set_xlabel("CPU time per sweep [s]")
-    ax.set_ylabel("kappa_fit / kappa (Milner-Safran fit, block errors)")
-    ax.set_title("Recovered bending modulus (marker: kappa, labels: nshell)")
+    ax.set_ylabel("kappa_fit / kappa (Milner-Safran fit)")
+    ax.set_title("Recovered bending modulus (marker: kappa, labels: nshell)", fontsize=10)
     ax.grid(True, which="both", alpha=0.3)
     if drawn:
-        ax.legend(fontsize=8)
+        ax.legend(fontsize=7, loc="upper left")
     else:
         ax.text(0.5, 0.5, "no kappa measurement in validation/results/kappa.csv", ha="center",
                 transform=ax.transAxes)
@@ -177,10 +237,35 @@ def plot_convergence(sphere, cyl, colours, out):
     plt.close(fig)
 
 
-def plot_spectrum(spec, colours, out):
+# the field's simulator, per mode (docs/accuracy.md, "kappa against an independent anchor"): kappa = 20,
+# nshell 10, l = 5, 6, 7
+FIELD_KAPPA_L = {(20.0, 10): {5: 0.82, 6: 0.79, 7: 0.76}}
+
+
+def seed_mode_means(seeds_spec):
+    """per (scheme, nshell, kappa): {l: (mean kappa_l / kappa over the seeds, sd)}"""
+    acc = {}
+    for r in seeds_spec:
+        l = int(r["l"])
+        if l < 2 or not num(r, "P") > 0:
+            continue
+        k = num(r, "kappa_true")
+        key = (r["scheme"], int(r["nshell"]), k)
+        acc.setdefault(key, {}).setdefault(l, []).append(1.0 / (num(r, "P") * k * (l - 1) * l * (l + 1) * (l + 2)))
+    out = {}
+    for key, per in acc.items():
+        out[key] = {}
+        for l, ys in per.items():
+            m = sum(ys) / len(ys)
+            sd = math.sqrt(sum((y - m) ** 2 for y in ys) / (len(ys) - 1)) if len(ys) > 1 else 0.0
+            out[key][l] = (m, sd, len(ys))
+    return out
+
+
+def plot_spectrum(spec, seeds_spec, colours, out):
     """kappa_l / kappa = 1 / (<u_l^2> kappa (l-1) l (l+1) (l+2)) per mode (sigmabar = 0 reading), against l
     and against l / sqrt(N): 1 where the spectrum follows Milner-Safran with the input kappa."""
-    fig, axes = plt.subplots(1, 2, figsize=(12.5, 5))
+    fig, axes = plt.subplots(1, 2, figsize=(12.5, 6.6))
     groups = sorted({(r["scheme"], int(r["nshell"]), float(r["kappa_true"])) for r in spec})
     cycle = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     schemes = sorted({g[0] for g in groups})
@@ -204,17 +289,35 @@ def plot_spectrum(spec, colours, out):
         axes[0].errorbar(ls, ys, yerr=es, marker="os^Dv<>p"[gi % 8], capsize=3, color=col, ls=style, label=lab)
         axes[1].errorbar([l / math.sqrt(nv) for l in ls], ys, yerr=es, marker="os^Dv<>p"[gi % 8], capsize=3,
                          color=col, ls=style, label=lab)
+    # the mean over independent seeds (bars: the sd of one run) and the field's simulator per mode
+    for (s, ns, k), per in sorted(seed_mode_means(seeds_spec).items()):
+        nv = 5 * ns * ns + 2
+        ls = sorted(per)
+        n = per[ls[0]][2]
+        lab = f"{s}, nshell {ns}, kappa = {k:g}: mean of {n} seeds (bars: sd of one run)"
+        for ax, xs in ((axes[0], ls), (axes[1], [l / math.sqrt(nv) for l in ls])):
+            ax.errorbar(xs, [per[l][0] for l in ls], yerr=[per[l][1] for l in ls], marker="*", ms=11, mec="k",
+                        mfc="gold" if k == 20 else "white", color="k", ls="-", lw=0.8, capsize=3, label=lab,
+                        zorder=5)
+    for (k, ns), per in FIELD_KAPPA_L.items():
+        nv = 5 * ns * ns + 2
+        ls = sorted(per)
+        lab = f"field's simulator, nshell {ns}, kappa = {k:g}"
+        for ax, xs in ((axes[0], ls), (axes[1], [l / math.sqrt(nv) for l in ls])):
+            ax.plot(xs, [per[l] for l in ls], ls="none", marker="s", ms=13, mfc="none", mew=2, color="tab:red",
+                    label=lab, zorder=6)
     for ax, xl in zip(axes, ("l", "l / sqrt(N)")):
         ax.axhline(1.0, color="k", lw=0.8)
         ax.set_xlabel(xl)
         ax.set_ylabel("kappa_l / kappa = 1 / (<u_lm^2> kappa (l-1) l (l+1) (l+2))")
-        ax.set_ylim(0, 1.3)
+        ax.set_ylim(0.4, 1.3)
         ax.grid(True, alpha=0.3)
-        if groups:
-            ax.legend(fontsize=8, loc="lower left")
+    if groups or seeds_spec:
+        h, lab = axes[0].get_legend_handles_labels()
+        fig.legend(h, lab, fontsize=7.5, loc="lower center", ncol=3, frameon=False)
     axes[0].set_title("Per-mode bending modulus (sigmabar = 0 reading)")
     axes[1].set_title("The same against the mode's scale relative to the mesh")
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.2, 1, 1))
     fig.savefig(out, dpi=110)
     plt.close(fig)
 
@@ -267,6 +370,8 @@ def main():
     cyl = read_csv(os.path.join(a.results, "cylinder.csv"))
     kappa = read_csv(os.path.join(a.results, "kappa.csv"))
     spec = read_csv(os.path.join(a.results, "kappa_spectrum.csv"))
+    seeds = read_csv(os.path.join(a.results, "kappa_seeds.csv"))
+    seeds_spec = read_csv(os.path.join(a.results, "kappa_seeds_spectrum.csv"))
     fail = read_csv(os.path.join(a.results, "failure_map.csv"))
     if not sphere:
         print(f"plot_accuracy: no {os.path.join(a.results, 'sphere.csv')}; run validation/run.sh", file=sys.stderr)
@@ -275,14 +380,14 @@ def main():
     colours = scheme_colours(sphere, cyl, kappa, spec, fail)
     written = []
     p = os.path.join(a.figures, "accuracy_energy_vs_cpu.png")
-    plot_energy_vs_cpu(sphere, kappa, colours, p)
+    plot_energy_vs_cpu(sphere, kappa, seeds, colours, p)
     written.append(p)
     p = os.path.join(a.figures, "accuracy_convergence.png")
     plot_convergence(sphere, cyl, colours, p)
     written.append(p)
     if spec:
         p = os.path.join(a.figures, "kappa_spectrum.png")
-        plot_spectrum(spec, colours, p)
+        plot_spectrum(spec, seeds_spec, colours, p)
         written.append(p)
     if fail:
         p = os.path.join(a.figures, "failure_map.png")
