@@ -3,7 +3,7 @@
 # Re-make validation/results/equivalence_reference.csv, the reference of unit.slow_equivalence
 # (tests/unit/test_slow_equivalence.c; docs/performance.md, "Checking a faster core for bias"):
 # the test's current source compiled against the core of another commit (default 61a84eb, the
-# speed baseline of issue 21), run over N replicas (default 96; about 5 CPU-minutes):
+# speed baseline of issue 21), run over N replicas (default 192; about 10 CPU-minutes):
 #   validation/pin_equivalence.sh [COMMIT] [N]
 # It checks COMMIT out in a temporary git worktree, builds its core libraries in Release, and
 # writes the CSV on stdout (redirect it to the reference file). Needs git, cmake, gcc and GSL.
@@ -11,7 +11,7 @@ set -eu
 cd "$(dirname "$0")/.."
 ROOT=$(pwd)
 COMMIT=${1:-61a84eb}
-N=${2:-96}
+N=${2:-192}
 tmp=$(mktemp -d)
 trap 'git -C "$ROOT" worktree remove --force "$tmp/src" >/dev/null 2>&1 || true; rm -rf "$tmp"' EXIT
 git worktree add --detach "$tmp/src" "$COMMIT" >/dev/null 2>&1

@@ -12,11 +12,15 @@
  * and flip acceptance, the means of V, A and E_bend (after every sweep), of the three eigenvalues of
  * the gyration tensor of the vertices, lambda_1^2 >= lambda_2^2 >= lambda_3^2, and (active) of the
  * mean cluster size <N> (every EVERY sweeps). After the burn-in the vertex acceptance scatters by
- * 0.13% between replicas, so a 1% bias in it is some 30 standard errors of the test. The flip
- * acceptance scatters by 2-4% (it follows the mesh's slowly changing valences and shape; binomial
- * noise alone would be 0.2%), so the test catches a bias of about 3% in it; a 1% bias would need
- * some ten times the replicas. The flip kernel itself is checked move by move, against min(1,
- * exp(-dE)) with dE from an independent recomputation, by unit.detailed_balance.
+ * 0.13-0.24% between replicas, so a 1% bias in it is some 30 standard errors of the test. The flip
+ * acceptance scatters by 3-3.5% (binomial noise alone would be 0.2%): it follows the replica's area
+ * (correlation -0.86 to -0.90; a larger membrane has longer bonds, whose flips the length test
+ * rejects more often). So the test also compares the flip acceptance at the reference's mean area,
+ * acc_flip_at_A = acc_flip - beta (A - A_ref), with the slope beta of the reference's replicas
+ * (acc_flip_slope_A): the same functional for both cores, with 1.5-1.7% scatter, which brings a 1%
+ * bias in the flip acceptance to about |z| = 4 with NSEED and NREF replicas. The flip kernel itself
+ * is checked move by move, against min(1, exp(-dE)) with dE from an independent recomputation, by
+ * unit.detailed_balance.
  *
  * The reference (validation/results/equivalence_reference.csv) holds, per tape and figure, the mean and
  * the standard deviation over NREF replicas (seeds 5001 ..) run with the core of 61a84eb, and the
@@ -35,10 +39,11 @@
 #include "sweep.h"
 #include "vesicle.h"
 
-enum { F_ACCV, F_ACCF, F_V, F_A, F_EB, F_L1, F_L2, F_L3, F_N, NFIG };
-static const char *const fig_name[NFIG] = {"acc_vertex", "acc_flip", "V", "A", "E_bend", "lambda1_sq",
-                                           "lambda2_sq", "lambda3_sq", "mean_cluster"};
-enum { BURN = 4000, MEAS = 30000, EVERY = 5, NSEED = 24 };
+enum { F_ACCV, F_ACCF, F_V, F_A, F_EB, F_L1, F_L2, F_L3, F_N, F_ACCF_A, NFIG };
+static const char *const fig_name[NFIG] = {"acc_vertex", "acc_flip",   "V",          "A",
+                                           "E_bend",     "lambda1_sq", "lambda2_sq", "lambda3_sq",
+                                           "mean_cluster", "acc_flip_at_A"};
+enum { BURN = 4000, MEAS = 30000, EVERY = 5, NSEED = 48 };
 
 static void tape(ts_params *p, bool active)
 {
@@ -128,21 +133,41 @@ static void one_run(bool active, uint64_t seed, int32_t *ws, double out[NFIG])
     ts_rng_destroy(rng);
 }
 
-static void seeds(bool active, uint64_t first, int n, double mean[NFIG], double sd[NFIG])
+/* The replicas' figures: o[k * NFIG + f] for replica k (seeds first, first + 1, ...). */
+static double *replicas(bool active, uint64_t first, int n)
 {
     int32_t *ws = malloc(sizeof *ws * (size_t)ts_clusters_workspace_len(5 * 6 * 6 + 2));
-    CHECK(ws != NULL);
-    double s1[NFIG] = {0}, s2[NFIG] = {0};
-    for (int k = 0; k < n; k++) {
-        double o[NFIG];
-        one_run(active, first + (uint64_t)k, ws, o);
-        for (int f = 0; f < NFIG; f++) s1[f] += o[f], s2[f] += o[f] * o[f];
-    }
-    for (int f = 0; f < NFIG; f++) {
-        mean[f] = s1[f] / n;
-        sd[f] = sqrt(fmax(0, (s2[f] - s1[f] * s1[f] / n) / (n - 1)));
-    }
+    double *o = malloc(sizeof *o * (size_t)n * NFIG);
+    CHECK(ws != NULL && o != NULL);
+    for (int k = 0; k < n; k++) one_run(active, first + (uint64_t)k, ws, o + (size_t)k * NFIG);
     free(ws);
+    return o;
+}
+
+/* Mean and standard deviation over n replicas of figure f, or (f = F_ACCF_A) of the flip acceptance
+ * at the area a0: acc_flip - beta (A - a0). */
+static void stats(const double *o, int n, int f, double beta, double a0, double *mean, double *sd)
+{
+    double s1 = 0, s2 = 0;
+    for (int k = 0; k < n; k++) {
+        const double *r = o + (size_t)k * NFIG;
+        const double y = f == F_ACCF_A ? r[F_ACCF] - beta * (r[F_A] - a0) : r[f];
+        s1 += y, s2 += y * y;
+    }
+    *mean = s1 / n;
+    *sd = sqrt(fmax(0, (s2 - s1 * s1 / n) / (n - 1)));
+}
+
+/* The least-squares slope of the flip acceptance on the area over n replicas. */
+static double slope_flip_on_area(const double *o, int n)
+{
+    double ma = 0, mf = 0, saf = 0, saa = 0;
+    for (int k = 0; k < n; k++) ma += o[(size_t)k * NFIG + F_A] / n, mf += o[(size_t)k * NFIG + F_ACCF] / n;
+    for (int k = 0; k < n; k++) {
+        const double da = o[(size_t)k * NFIG + F_A] - ma, df = o[(size_t)k * NFIG + F_ACCF] - mf;
+        saf += da * df, saa += da * da;
+    }
+    return saa > 0 ? saf / saa : 0.0;
 }
 
 /* The reference file: lines "tape,figure,mean,sd,n" after comment lines starting with #. */
@@ -170,19 +195,24 @@ static int read_reference(const char *tapename, const char *figure, double *mean
 static void check_tape(bool active)
 {
     const char *name = active ? "active" : "passive";
-    double mean[NFIG], sd[NFIG];
-    seeds(active, 1, NSEED, mean, sd);
+    double *o = replicas(active, 1, NSEED);
+    double beta = NAN, a0 = NAN, dummy;
+    int nb = 0;
+    CHECK_MSG(read_reference(name, "acc_flip_slope_A", &beta, &dummy, &nb) == 0 &&
+                  read_reference(name, "A", &a0, &dummy, &nb) == 0,
+              "no reference for %s acc_flip_slope_A and A", name);
     for (int f = 0; f < NFIG; f++) {
         if (!active && f == F_N) continue; /* no CMC */
-        double rm = NAN, rs = NAN;
+        double mean, sd, rm = NAN, rs = NAN;
         int rn = 1;
+        stats(o, NSEED, f, beta, a0, &mean, &sd);
         CHECK_MSG(read_reference(name, fig_name[f], &rm, &rs, &rn) == 0, "no reference for %s %s", name, fig_name[f]);
-        const double se = sqrt(sd[f] * sd[f] / NSEED + rs * rs / rn), z = (mean[f] - rm) / se;
-        fprintf(stderr, "  %s %-12s %.6g +- %.2g (sd %.2g, %d seeds), 61a84eb %.6g +- %.2g: z = %5.2f, |z| = 4 at a %.2f%% bias\n",
-                name, fig_name[f], mean[f], sd[f] / sqrt(NSEED), sd[f], NSEED, rm, rs / sqrt(rn), z,
-                400.0 * se / fabs(rm));
+        const double se = sqrt(sd * sd / NSEED + rs * rs / rn), z = (mean - rm) / se;
+        fprintf(stderr, "  %s %-13s %.6g +- %.2g (sd %.2g, %d seeds), 61a84eb %.6g +- %.2g: z = %5.2f, |z| = 4 at a %.2f%% bias\n",
+                name, fig_name[f], mean, sd / sqrt(NSEED), sd, NSEED, rm, rs / sqrt(rn), z, 400.0 * se / fabs(rm));
         CHECK_MSG(fabs(z) < 4, "%s %s: z = %.2f", name, fig_name[f], z);
     }
+    free(o);
 }
 
 static void passive(void) { check_tape(false); }
@@ -202,11 +232,20 @@ int main(int argc, char **argv)
                argc > 3 ? argv[3] : "COMMIT", n);
         printf("tape,figure,mean,sd,n\n");
         for (int a = 0; a < 2; a++) {
-            double mean[NFIG], sd[NFIG];
-            seeds(a == 1, 5001, n, mean, sd);
-            for (int f = 0; f < NFIG; f++)
-                if (a == 1 || f != F_N) printf("%s,%s,%.10g,%.6g,%d\n", a ? "active" : "passive", fig_name[f], mean[f], sd[f], n);
+            const char *name = a ? "active" : "passive";
+            double *o = replicas(a == 1, 5001, n);
+            const double beta = slope_flip_on_area(o, n);
+            double a0, dummy;
+            stats(o, n, F_A, 0, 0, &a0, &dummy);
+            for (int f = 0; f < NFIG; f++) {
+                if (a == 0 && f == F_N) continue;
+                double mean, sd;
+                stats(o, n, f, beta, a0, &mean, &sd);
+                printf("%s,%s,%.10g,%.6g,%d\n", name, fig_name[f], mean, sd, n);
+            }
+            printf("%s,acc_flip_slope_A,%.10g,0,%d\n", name, beta, n);
             fflush(stdout);
+            free(o);
         }
         return 0;
     }
