@@ -7,6 +7,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 static int ts_test_failures;
 static int ts_test_checks;
@@ -92,6 +93,28 @@ static inline char *ts_test_slurp(const char *path, size_t *len)
 }
 
 typedef void (*ts_test_fn)(void);
+
+/* A pinned reference (a validation/results/ CSV file): the line "tape,figure,mean,sd,n" of tape
+ * and figure, after comment lines starting with # and the header. 0 if found, -1 if not (or no file). */
+static inline int ts_test_reference(const char *path, const char *tape, const char *figure, double *mean,
+                                    double *sd, int *n)
+{
+    FILE *fp = fopen(path, "r");
+    if (!fp) return -1;
+    char line[512];
+    int found = -1;
+    while (found != 0 && fgets(line, sizeof line, fp)) {
+        if (line[0] == '#' || !strncmp(line, "tape,", 5)) continue;
+        char t[64], f[64];
+        double m, s;
+        int c;
+        if (sscanf(line, "%63[^,],%63[^,],%lf,%lf,%d", t, f, &m, &s, &c) == 5 && !strcmp(t, tape) &&
+            !strcmp(f, figure))
+            *mean = m, *sd = s, *n = c, found = 0;
+    }
+    fclose(fp);
+    return found;
+}
 
 static inline int ts_test_run(const char *name, const ts_test_fn *fns, const char *const *names,
                               int n)

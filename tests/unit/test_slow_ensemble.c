@@ -85,26 +85,9 @@ static void seeds(bool active, uint64_t first, int n, double mean[NFIG], double 
     }
 }
 
-/* The reference file: lines "tape,figure,mean,sd,n" after comment lines starting with #. */
-static int read_reference(const char *tapename, const char *figure, double *mean, double *sd, int *n)
+static int read_reference(const char *tape, const char *figure, double *mean, double *sd, int *n)
 {
-    FILE *fp = fopen(TS_SOURCE_DIR "/validation/results/ensemble_reference.csv", "r");
-    if (!fp) return -1;
-    char line[512];
-    int found = -1;
-    while (fgets(line, sizeof line, fp)) {
-        if (line[0] == '#' || !strncmp(line, "tape,", 5)) continue;
-        char t[64], f[64];
-        double m, s;
-        int c;
-        if (sscanf(line, "%63[^,],%63[^,],%lf,%lf,%d", t, f, &m, &s, &c) == 5 && !strcmp(t, tapename) &&
-            !strcmp(f, figure)) {
-            *mean = m, *sd = s, *n = c, found = 0;
-            break;
-        }
-    }
-    fclose(fp);
-    return found;
+    return ts_test_reference(TS_SOURCE_DIR "/validation/results/ensemble_reference.csv", tape, figure, mean, sd, n);
 }
 
 static void check_tape(bool active)
