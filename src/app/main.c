@@ -719,55 +719,9 @@ static int read_tape_text(const char *path, char **out)
     *out = NULL;
     int rc = check_input(path, "tape", TS_TAPE_MAX_BYTES);
     if (rc) return rc;
-    FILE *fp = fopen(path, "rb");
-    if (!fp) {
-        fprintf(stderr, "%s: error: cannot open tape: %s\n", path, strerror(errno));
-        return TS_EXIT_IO;
-    }
-    size_t cap = 65536, len = 0;
-    char *buf = malloc(cap + 1);
-    while (buf) {
-        size_t got = fread(buf + len, 1, cap - len, fp);
-        len += got;
-        if (got == 0 || len > (size_t)TS_TAPE_MAX_BYTES) break;
-        if (len == cap) {
-            char *nb = realloc(buf, 2 * cap + 1);
-            if (!nb) {
-                free(buf);
-                buf = NULL;
-                break;
-            }
-            buf = nb;
-            cap *= 2;
-        }
-    }
-    const int bad = ferror(fp), e = errno;
-    fclose(fp);
-    if (!buf) {
-        fputs("trisurf: error: out of memory\n", stderr);
-        return TS_EXIT_INTERNAL;
-    }
-    if (bad) {
-        fprintf(stderr, "%s: error: cannot read tape: %s\n", path, strerror(e));
-        free(buf);
-        return TS_EXIT_IO;
-    }
-    if (len > (size_t)TS_TAPE_MAX_BYTES) {
-        fprintf(stderr, "%s: error: the tape is more than the limit of %ld bytes; refused\n", path,
-                TS_TAPE_MAX_BYTES);
-        free(buf);
-        return TS_EXIT_INPUT;
-    }
-    buf[len] = 0;
-    if (strlen(buf) != len) {
-        int line = 1;
-        for (const char *c = buf; *c; c++) line += *c == '\n';
-        fprintf(stderr, "%s:%d: error: the tape contains a NUL byte (not a text file?)\n", path, line);
-        free(buf);
-        return TS_EXIT_INPUT;
-    }
-    *out = buf;
-    return 0;
+    rc = ts_tape_read_file(path, (size_t)TS_TAPE_MAX_BYTES, out, stderr);
+    return rc == TS_TAPE_OK ? 0 : rc == TS_TAPE_IO_ERROR ? TS_EXIT_IO : rc == TS_TAPE_NO_MEMORY ? TS_EXIT_INTERNAL
+                                                                                                : TS_EXIT_INPUT;
 }
 
 /* Does the tape text hold anything but blanks and comments (#, // and C comments, libconfuse's)? */

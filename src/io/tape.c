@@ -217,15 +217,9 @@ int ts_tape_load_text(const char *name, const char *text, const char *overrides,
     return load(name, text, NULL, overrides, t, err);
 }
 
-int ts_tape_load(const char *path, const char *overrides, ts_tape *t, FILE *err)
+int ts_tape_read_file(const char *path, size_t max_bytes, char **text, FILE *err)
 {
-    if (t)
-        memset(t, 0, sizeof *t);
-    if (!path || !t) {
-        if (err)
-            fprintf(err, "error: no tape path given\n");
-        return TS_TAPE_IO_ERROR;
-    }
+    *text = NULL;
     FILE *f = fopen(path, "rb");
     if (!f) {
         if (err)
@@ -235,31 +229,58 @@ int ts_tape_load(const char *path, const char *overrides, ts_tape *t, FILE *err)
     struct sbuf b = {0};
     char chunk[8192];
     size_t n;
-    while ((n = fread(chunk, 1, sizeof chunk, f)) > 0)
+    while ((max_bytes == 0 || b.len <= max_bytes) && (n = fread(chunk, 1, sizeof chunk, f)) > 0)
         sb_putn(&b, chunk, n);
     int read_errno = errno;
     bool failed = ferror(f) != 0;
     fclose(f);
-    char *text = sb_finish(&b);
-    if (failed || !text) {
+    char *s = sb_finish(&b);
+    if (!s) {
         if (err)
-            fprintf(err, "%s: error: cannot read tape: %s\n", path,
-                    failed ? strerror(read_errno) : "out of memory");
-        free(text);
+            fprintf(err, "%s: error: cannot read tape: out of memory\n", path);
+        return TS_TAPE_NO_MEMORY;
+    }
+    if (failed) {
+        if (err)
+            fprintf(err, "%s: error: cannot read tape: %s\n", path, strerror(read_errno));
+        free(s);
         return TS_TAPE_IO_ERROR;
     }
-    size_t len = b.len;
-    if (strlen(text) != len) {
+    if (max_bytes > 0 && b.len > max_bytes) {
+        if (err)
+            fprintf(err, "%s: error: the tape is more than the limit of %zu bytes; refused\n", path,
+                    max_bytes);
+        free(s);
+        return TS_TAPE_BAD_INPUT;
+    }
+    if (strlen(s) != b.len) {
         int line = 1;
-        for (const char *c = text; *c; c++)
+        for (const char *c = s; *c; c++)
             line += *c == '\n';
         if (err)
             fprintf(err, "%s:%d: error: the tape contains a NUL byte (not a text file?)\n", path,
                     line);
-        free(text);
+        free(s);
         return TS_TAPE_BAD_INPUT;
     }
-    int rc = load(path, text, path, overrides, t, err);
+    *text = s;
+    return TS_TAPE_OK;
+}
+
+int ts_tape_load(const char *path, const char *overrides, ts_tape *t, FILE *err)
+{
+    if (t)
+        memset(t, 0, sizeof *t);
+    if (!path || !t) {
+        if (err)
+            fprintf(err, "error: no tape path given\n");
+        return TS_TAPE_IO_ERROR;
+    }
+    char *text;
+    int rc = ts_tape_read_file(path, 0, &text, err);
+    if (rc != TS_TAPE_OK)
+        return rc == TS_TAPE_NO_MEMORY ? TS_TAPE_IO_ERROR : rc;
+    rc = load(path, text, path, overrides, t, err);
     free(text);
     return rc;
 }

@@ -27,8 +27,15 @@ typedef struct ts_tape {
 enum {
     TS_TAPE_OK = 0,
     TS_TAPE_IO_ERROR = 1,  /* the file cannot be opened or read (or out of memory) */
-    TS_TAPE_BAD_INPUT = 2  /* any error in the tape or in the overrides */
+    TS_TAPE_BAD_INPUT = 2, /* any error in the tape or in the overrides */
+    TS_TAPE_NO_MEMORY = 3  /* ts_tape_read_file only: out of memory (ts_tape_load reports it as an I/O error) */
 };
+
+/* The file at path (a pipe works) into a NUL-terminated malloc'ed string *text (NULL on failure).
+ * Returns TS_TAPE_OK; TS_TAPE_IO_ERROR if it cannot be opened or read; TS_TAPE_NO_MEMORY; or
+ * TS_TAPE_BAD_INPUT if it holds a NUL byte or more than max_bytes bytes (0: no limit; reading stops
+ * past the limit). The message, to err (may be NULL), names the file. */
+int ts_tape_read_file(const char *path, size_t max_bytes, char **text, FILE *err);
 
 /* Load and validate the tape at path. overrides may be NULL or "" or "k=v,k=v".
  * All diagnostics go to err (may be NULL: discarded), one per line, sorted: command-line ones first
