@@ -321,6 +321,21 @@ def matched(a, runs, scenes, out):
     out.append("")
 
 
+def write_between_markers(path, marker, text):
+    """Put text between the lines <!-- marker begin --> and <!-- marker end --> of path; the file is
+    rewritten only if it changes."""
+    with open(path) as f:
+        doc = f.read()
+    begin, end = f"<!-- {marker} begin -->", f"<!-- {marker} end -->"
+    i, j = doc.find(begin), doc.find(end)
+    if i < 0 or j < i:
+        sys.exit(f"scenes_table: markers {begin} / {end} not found in {path}")
+    new = doc[:i + len(begin)] + "\n" + text + doc[j:]
+    if new != doc:
+        with open(path, "w") as f:
+            f.write(new)
+
+
 def table(a):
     with open(a.runs, newline="") as f:
         runs = list(csv.DictReader(f))
@@ -389,16 +404,7 @@ def table(a):
         w = csv.DictWriter(f, fieldnames=heads, lineterminator="\n", restval="")
         w.writeheader()
         w.writerows(summary)
-    with open(a.doc) as f:
-        doc = f.read()
-    begin, end = f"<!-- {a.marker} begin -->", f"<!-- {a.marker} end -->"
-    i, j = doc.find(begin), doc.find(end)
-    if i < 0 or j < i:
-        sys.exit(f"scenes_table: markers {begin} / {end} not found in {a.doc}")
-    new = doc[:i + len(begin)] + "\n" + text + doc[j:]
-    if new != doc:
-        with open(a.doc, "w") as f:
-            f.write(new)
+    write_between_markers(a.doc, a.marker, text)
 
 
 def sokal_tau(x, c=5.0):
@@ -486,16 +492,7 @@ def tau_table(a):
     if not a.doc:
         print(text)
         return
-    begin, end = f"<!-- {a.marker} begin -->", f"<!-- {a.marker} end -->"
-    with open(a.doc) as f:
-        doc = f.read()
-    i, j = doc.find(begin), doc.find(end)
-    if i < 0 or j < i:
-        sys.exit(f"scenes_table: markers {begin} / {end} not found in {a.doc}")
-    new = doc[:i + len(begin)] + "\n" + text + doc[j:]
-    if new != doc:
-        with open(a.doc, "w") as f:
-            f.write(new)
+    write_between_markers(a.doc, a.marker, text)
 
 
 def main():

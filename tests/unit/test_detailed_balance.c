@@ -159,6 +159,21 @@ static bool check_threshold(ts_vesicle *v, int32_t i, const double d[3], double 
     return ok;
 }
 
+/* A displacement d of vertex i drawn uniformly in the ball of radius stepsize (any law would do: only
+ * the two positions matter here), its old position in xo, and *c the independent model with i at
+ * xo + d. Returns the model's local energy at xo. */
+static double trial_position(const ts_vesicle *v, int32_t i, ts_rng *rng, double d[3], double xo[3], xm_ctx *c)
+{
+    do
+        for (int q = 0; q < 3; q++) d[q] = v->p.stepsize * (2 * ts_rng_uniform(rng) - 1);
+    while (xm_dot(d, d) > v->p.stepsize * v->p.stepsize);
+    memcpy(xo, v->m.x[i], 3 * sizeof xo[0]);
+    *c = (xm_ctx){v, i, {xo[0], xo[1], xo[2]}};
+    const double Ex = xm_local_energy(c);
+    for (int q = 0; q < 3; q++) c->xm[q] = xo[q] + d[q];
+    return Ex;
+}
+
 static void vertex_balance(void)
 {
     ts_rng *rng = ts_rng_create(8);
@@ -167,17 +182,9 @@ static void vertex_balance(void)
     long tried = 0, allowed = 0, hard_mismatch = 0, fwd_bad = 0, rev_bad = 0, uphill = 0, adh = 0;
     for (int t = 0; t < 3000; t++) {
         const int32_t i = (int32_t)ts_rng_uniform_int(rng, (uint32_t)v.m.nv);
-        /* a displacement in the ball of radius stepsize (any law: only x and y matter here) */
-        double d[3];
-        do
-            for (int q = 0; q < 3; q++) d[q] = v.p.stepsize * (2 * ts_rng_uniform(rng) - 1);
-        while (xm_dot(d, d) > v.p.stepsize * v.p.stepsize);
-        double xo[3];
-        memcpy(xo, v.m.x[i], sizeof xo);
-        xm_ctx c = {&v, i, {0, 0, 0}};
-        memcpy(c.xm, xo, sizeof xo);
-        const double Ex = xm_local_energy(&c);
-        for (int q = 0; q < 3; q++) c.xm[q] = xo[q] + d[q];
+        double d[3], xo[3];
+        xm_ctx c;
+        const double Ex = trial_position(&v, i, rng, d, xo, &c);
         const bool ok = xm_allowed(&c);
         const double Ey = ok ? xm_local_energy(&c) : NAN, dE = Ey - Ex;
         tried++;
@@ -322,16 +329,9 @@ static void active_rule(void)
     for (int t = 0; t < 20000 && tried < 1500; t++) {
         const int32_t i = (int32_t)ts_rng_uniform_int(rng, (uint32_t)v.m.nv);
         if (!(v.type[i] & TS_TYPE_ACTIVE)) continue;
-        double d[3];
-        do
-            for (int q = 0; q < 3; q++) d[q] = v.p.stepsize * (2 * ts_rng_uniform(rng) - 1);
-        while (xm_dot(d, d) > v.p.stepsize * v.p.stepsize);
-        double xo[3];
-        memcpy(xo, v.m.x[i], sizeof xo);
-        xm_ctx c = {&v, i, {0, 0, 0}};
-        memcpy(c.xm, xo, sizeof xo);
-        const double Ex = xm_local_energy(&c);
-        for (int q = 0; q < 3; q++) c.xm[q] = xo[q] + d[q];
+        double d[3], xo[3];
+        xm_ctx c;
+        const double Ex = trial_position(&v, i, rng, d, xo, &c);
         if (!xm_allowed(&c)) continue;
         double a, k, n[3];
         xm_vertex(&c, i, &a, &k, n);
