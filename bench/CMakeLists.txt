@@ -6,6 +6,9 @@ target_link_libraries(ts_bench PRIVATE ts_io ts_core)
 # statistics row against an iteration of sweeps (docs/output.md, statistics.csv, "Cost")
 add_executable(stats_cost stats_cost.c)
 target_link_libraries(stats_cost PRIVATE ts_io ts_core)
+# issue 21: the vertex move on a prototype data model against the core's (docs/performance.md, round 11)
+add_executable(proto_slots proto_slots.c)
+target_link_libraries(proto_slots PRIVATE ts_core)
 
 # Record how the core was compiled in every CSV row.
 if(CMAKE_BUILD_TYPE)
@@ -38,6 +41,9 @@ if(TS_BUILD_TESTS OR BUILD_TESTING)
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(bench.smoke_stats_cost PROPERTIES LABELS "bench" ENVIRONMENT "TMPDIR=${CMAKE_CURRENT_BINARY_DIR}"
                        PASS_REGULAR_EXPRESSION "tapes/default.tape,nshell=4,82,50,2,2(,[0-9.]+)+")
+  # issue 21's prototype of another data model: its energy changes agree with the core's (exit status)
+  add_test(NAME bench.proto_slots COMMAND proto_slots 4 1 2)
+  set_tests_properties(bench.proto_slots PROPERTIES LABELS "bench")
   # snapshot writes: a row with times, the file's size, its ASCII size and their ratio below 1
   add_test(NAME bench.smoke_vtu COMMAND ts_bench --vtu 2 --scenario vicsek --nshell 4 --warmup 2)
   set_tests_properties(bench.smoke_vtu PROPERTIES LABELS "bench" ENVIRONMENT "TMPDIR=${CMAKE_CURRENT_BINARY_DIR}"

@@ -39,10 +39,11 @@
 #include "sweep.h"
 #include "vesicle.h"
 
-enum { F_ACCV, F_ACCF, F_V, F_A, F_EB, F_L1, F_L2, F_L3, F_N, F_ACCF_A, NFIG };
-static const char *const fig_name[NFIG] = {"acc_vertex", "acc_flip",   "V",          "A",
-                                           "E_bend",     "lambda1_sq", "lambda2_sq", "lambda3_sq",
-                                           "mean_cluster", "acc_flip_at_A"};
+enum { F_ACCV, F_ACCF, F_V, F_A, F_EB, F_L1, F_L2, F_L3, F_N, F_ACCF_A, F_ACCV_M, F_ACCF_M, NFIG };
+static const char *const fig_name[NFIG] = {"acc_vertex",    "acc_flip",     "V",          "A",
+                                           "E_bend",        "lambda1_sq",   "lambda2_sq", "lambda3_sq",
+                                           "mean_cluster",  "acc_flip_at_A", "acc_vertex_metropolis",
+                                           "acc_flip_metropolis"};
 enum { BURN = 4000, MEAS = 30000, EVERY = 5, NSEED = 48 };
 
 static void tape(ts_params *p, bool active)
@@ -127,6 +128,13 @@ static void one_run(bool active, uint64_t seed, int32_t *ws, double out[NFIG])
                   (double)(v.count.vertex_attempts - c0.vertex_attempts);
     out[F_ACCF] = (double)(v.count.flip_result[TS_MOVE_ACCEPTED] - c0.flip_result[TS_MOVE_ACCEPTED]) /
                   (double)(v.count.flip_attempts - c0.flip_attempts);
+    /* among the moves that reached the Metropolis test: accepted / (accepted + rejected by it) */
+    const uint64_t va = v.count.vertex_result[TS_MOVE_ACCEPTED] - c0.vertex_result[TS_MOVE_ACCEPTED];
+    const uint64_t vm = v.count.vertex_result[TS_REJ_METROPOLIS] - c0.vertex_result[TS_REJ_METROPOLIS];
+    const uint64_t fa = v.count.flip_result[TS_MOVE_ACCEPTED] - c0.flip_result[TS_MOVE_ACCEPTED];
+    const uint64_t fm = v.count.flip_result[TS_REJ_METROPOLIS] - c0.flip_result[TS_REJ_METROPOLIS];
+    out[F_ACCV_M] = (double)va / (double)(va + vm);
+    out[F_ACCF_M] = (double)fa / (double)(fa + fm);
     for (int f = F_V; f <= F_EB; f++) out[f] = sum[f] / MEAS;
     for (int f = F_L1; f <= F_N; f++) out[f] = sum[f] / nsamp;
     ts_vesicle_free(&v);
@@ -227,6 +235,26 @@ int main(int argc, char **argv)
                 printf("%s,%s,%.10g,%.6g,%d\n", name, fig_name[f], mean, sd, n);
             }
             printf("%s,acc_flip_slope_A,%.10g,0,%d\n", name, beta, n);
+            fflush(stdout);
+            free(o);
+        }
+        return 0;
+    }
+    if (argc > 2 && !strcmp(argv[1], "--replicas")) { /* every replica's figures, seeds 1 .. N (analysis) */
+        const int n = atoi(argv[2]);
+        if (n < 1) return 2;
+        printf("tape,seed");
+        for (int f = 0; f < NFIG; f++)
+            if (f != F_ACCF_A) printf(",%s", fig_name[f]);
+        printf("\n");
+        for (int a = 0; a < 2; a++) {
+            double *o = replicas(a == 1, 1, n);
+            for (int k = 0; k < n; k++) {
+                printf("%s,%d", a ? "active" : "passive", k + 1);
+                for (int f = 0; f < NFIG; f++)
+                    if (f != F_ACCF_A) printf(",%.10g", o[(size_t)k * NFIG + f]);
+                printf("\n");
+            }
             fflush(stdout);
             free(o);
         }
