@@ -18,7 +18,13 @@
  * rejects more often). So the test also compares the flip acceptance at the reference's mean area,
  * acc_flip_at_A = acc_flip - beta (A - A_ref), with the slope beta of the reference's replicas
  * (acc_flip_slope_A): the same functional for both cores, with 1.5-1.7% scatter, which brings a 1%
- * bias in the flip acceptance to about |z| = 4 with NSEED and NREF replicas. The flip kernel itself
+ * bias in the flip acceptance to about |z| = 4 with NSEED and NREF replicas. Most of the flip
+ * acceptance's scatter is in the hard tests (which bonds the length test lets through), so the test
+ * also takes the acceptance among the moves that reached the Metropolis test, accepted / (accepted +
+ * rejected by Metropolis), for vertex moves and flips (acc_vertex_metropolis, acc_flip_metropolis).
+ * These scatter by 0.05-0.16% per replica, so a bias in the Metropolis decision (the energy change or
+ * the rule) of 0.03-0.1% gives |z| = 4; a 1% bias gives |z| = 44-140 (docs/performance.md). They
+ * count as the reference core does: the hard tests first, then Metropolis. The flip kernel itself
  * is checked move by move, against min(1, exp(-dE)) with dE from an independent recomputation, by
  * unit.detailed_balance.
  *
@@ -26,7 +32,8 @@
  * the standard deviation over NREF replicas (seeds 5001 ..) run with the core of 61a84eb, and the
  * command that produced it (docs/performance.md). The test runs NSEED other seeds (1 ..) and requires
  * |z| < 4 for every figure, z = (mean - ref) / sqrt(sd^2 / NSEED + sd_ref^2 / NREF). It prints, per
- * figure, the smallest relative bias that would give |z| = 4. */
+ * figure, the smallest relative bias that would give |z| = 4. `--replicas N` prints every replica's
+ * figures for seeds 1 .. N instead (analysis). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
