@@ -5,9 +5,9 @@
 #   bench/profile.sh [nshell (30)] [scenario (active)] [functions shown (12)]
 # Builds Release with debug information in $BUILD (default build-prof), measures the core clock with
 # a chain of dependent additions (one cycle each), runs ts_bench under `perf record -e cpu-clock`
-# (a timer, so it works in VMs without hardware counters) and prints each function's share of the
-# samples times ts_bench's ns per vertex per sweep. The shares include ts_bench's warm-up, which runs
-# the same sweeps. Needs perf (Debian: linux-perf) and x86-64 for the clock.
+# (a timer, so it works in VMs without hardware counters; 2000 samples/s) and prints each function's
+# share of the samples times the ns per vertex per sweep of a run without the sampler. The shares
+# include ts_bench's warm-up, which runs the same sweeps. Needs perf (Debian: linux-perf) and x86-64 for the clock.
 set -eu
 cd "$(dirname "$0")/.."
 BUILD=${BUILD:-build-prof}
@@ -48,8 +48,11 @@ EOF
 ${CC:-cc} -O2 -o "$tmp/clock" "$tmp/clock.c"
 ghz=$("$tmp/clock")
 
-perf record -q -e cpu-clock -F 10000 -o "$tmp/perf.data" \
-  "$BUILD/bench/ts_bench" --scenario "$SC" --nshell "$NSHELL" --reps 3 --no-fork --phases >"$tmp/row.csv" 2>/dev/null
+# the time without the sampler (whose interrupts slow a VM), then the shares with it
+run() { "$BUILD/bench/ts_bench" --scenario "$SC" --nshell "$NSHELL" --reps 3 --no-fork --phases; }
+run >"$tmp/row.csv"
+perf record -q -e cpu-clock -F 2000 -o "$tmp/perf.data" -- "$BUILD/bench/ts_bench" --scenario "$SC" \
+  --nshell "$NSHELL" --reps 3 --no-fork --phases >/dev/null 2>&1
 ns=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i } NR == 2 { print $c["ns_per_vertex_sweep"] }' "$tmp/row.csv")
 echo "scenario $SC, nshell $NSHELL: $ns ns per vertex per sweep; clock $ghz GHz (dependent additions);" \
   "$(awk -v n="$ns" -v g="$ghz" 'BEGIN { printf "%.0f", n * g }') cycles per vertex per sweep"
