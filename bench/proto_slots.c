@@ -370,51 +370,22 @@ TS_HOT static void proto_commit4(proto *P, int32_t i, const double y[3], const t
     for (int j = 0; j < n; j++) P->vs[r[j]] = T->v[j + 1];
 }
 
-/* The core's proposal (ts_move_vertex): radius uniform in [0, step], Marsaglia's direction. */
-static void propose(ts_rng *rng, double step, double dx[3])
-{
-    const double r = step * ts_rng_uniform(rng);
-    double u1, u2, s;
-    do {
-        u1 = 2.0 * ts_rng_uniform(rng) - 1.0;
-        u2 = 2.0 * ts_rng_uniform(rng) - 1.0;
-        s = u1 * u1 + u2 * u2;
-    } while (s >= 1.0);
-    const double q = 2.0 * sqrt(1.0 - s);
-    dx[0] = r * (u1 * q), dx[1] = r * (u2 * q), dx[2] = r * (1.0 - 2.0 * s);
-}
-
-/* One prototype sweep (Metropolis at T = 1); counts the evaluated attempts. */
-TS_HOT static long proto_sweep(proto *P, ts_rng *rng, double step, trial *T)
+/* One prototype sweep (Metropolis at T = 1), with the scalar kernel (T) or the four-lane one (T4);
+ * the core's proposal. Returns the number of evaluated attempts. */
+TS_HOT static long proto_sweep(proto *P, ts_rng *rng, double step, trial *T, trial4 *T4)
 {
     long evaluated = 0;
     for (int32_t i = 0; i < P->nv; i++) {
         double dx[3], y[3], dE;
-        propose(rng, step, dx);
+        ts_move_proposal(rng, step, dx);
         for (int k = 0; k < 3; k++) y[k] = P->x[i][k] + dx[k];
-        const int e = proto_eval(P, i, y, T, &dE);
+        const int e = T4 ? proto_eval4(P, i, y, T4, &dE) : proto_eval(P, i, y, T, &dE);
         if (e == 0) continue;
         evaluated++;
         if (e < 0 || !isfinite(dE)) continue;
         if (dE >= 0 && exp(-dE) < ts_rng_uniform(rng)) continue;
-        proto_commit(P, i, y, T);
-    }
-    return evaluated;
-}
-
-TS_HOT static long proto_sweep4(proto *P, ts_rng *rng, double step, trial4 *T)
-{
-    long evaluated = 0;
-    for (int32_t i = 0; i < P->nv; i++) {
-        double dx[3], y[3], dE;
-        propose(rng, step, dx);
-        for (int k = 0; k < 3; k++) y[k] = P->x[i][k] + dx[k];
-        const int e = proto_eval4(P, i, y, T, &dE);
-        if (e == 0) continue;
-        evaluated++;
-        if (e < 0 || !isfinite(dE)) continue;
-        if (dE >= 0 && exp(-dE) < ts_rng_uniform(rng)) continue;
-        proto_commit4(P, i, y, T);
+        if (T4) proto_commit4(P, i, y, T4);
+        else proto_commit(P, i, y, T);
     }
     return evaluated;
 }
@@ -455,9 +426,9 @@ TS_HOT static long proto_sweep4_pairs(proto *P, ts_rng *rng, double step, trial4
     for (int32_t i = 0; i < half + (P->nv & 1); i++) {
         const int32_t a = i, b = i + half;
         const bool two = b < P->nv && b != a && independent(P, a, b);
-        double dxa[3], dxb[3], ya[3], yb[3], dEa = 0, dEb = 0;
-        propose(rng, step, dxa);
-        if (b < P->nv && b != a) propose(rng, step, dxb);
+        double dxa[3], dxb[3] = {0, 0, 0}, ya[3], yb[3] = {0, 0, 0}, dEa = 0, dEb = 0;
+        ts_move_proposal(rng, step, dxa);
+        if (b < P->nv && b != a) ts_move_proposal(rng, step, dxb);
         for (int k = 0; k < 3; k++) ya[k] = P->x[a][k] + dxa[k];
         int ea, eb = 0;
         if (two) {
@@ -520,7 +491,7 @@ int main(int argc, char **argv)
     for (int pass = 0; pass < 3; pass++)
         for (int32_t i = 0; i < v.m.nv; i++) {
             double dx[3], y[3], dE = 0;
-            propose(prng, p.stepsize, dx);
+            ts_move_proposal(prng, p.stepsize, dx);
             for (int k = 0; k < 3; k++) y[k] = P.x[i][k] + dx[k];
             const int e = proto_eval(&P, i, y, &T, &dE);
             static trial4 T4c;
@@ -567,10 +538,10 @@ int main(int argc, char **argv)
         const double norm = (double)sweeps * v.m.nv;
         long ev = 0, ev4 = 0;
         double t0 = now_s();
-        for (int s = 0; s < sweeps; s++) ev += proto_sweep(&P, prng, p.stepsize, &T);
+        for (int s = 0; s < sweeps; s++) ev += proto_sweep(&P, prng, p.stepsize, &T, NULL);
         const double tp = (now_s() - t0) / norm * 1e9;
         t0 = now_s();
-        for (int s = 0; s < sweeps; s++) ev4 += proto_sweep4(&P4, prng, p.stepsize, &T4);
+        for (int s = 0; s < sweeps; s++) ev4 += proto_sweep(&P4, prng, p.stepsize, NULL, &T4);
         const double tp4 = (now_s() - t0) / norm * 1e9;
         long ev2 = 0;
         static trial4 U4;

@@ -461,19 +461,8 @@ TS_HOT static ts_move_result vertex_move(ts_vesicle *v, int32_t i, const double 
 
 TS_HOT ts_move_result ts_move_vertex(ts_vesicle *v, int32_t i, ts_rng *rng, ts_move_info *info)
 {
-    /* Proposal (reference §5.1): radius uniform in [0, stepsize], isotropic direction. The direction
-     * by Marsaglia's method (Ann. Math. Stat. 43, 645, 1972) instead of the reference's angles: a point
-     * (u1, u2) uniform in the unit disc, s = u1^2 + u2^2, gives the unit vector
-     * (2 u1 sqrt(1 - s), 2 u2 sqrt(1 - s), 1 - 2 s), uniform on the sphere, without sin and cos. */
-    double r = v->p.stepsize * ts_rng_uniform(rng);
-    double u1, u2, s;
-    do {
-        u1 = 2.0 * ts_rng_uniform(rng) - 1.0;
-        u2 = 2.0 * ts_rng_uniform(rng) - 1.0;
-        s = u1 * u1 + u2 * u2;
-    } while (s >= 1.0);
-    const double q = 2.0 * sqrt(1.0 - s);
-    double dx[3] = {r * (u1 * q), r * (u2 * q), r * (1.0 - 2.0 * s)};
+    double dx[3];
+    ts_move_proposal(rng, v->p.stepsize, dx);
     return vertex_move(v, i, dx, rng, 0.0, info);
 }
 

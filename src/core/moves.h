@@ -4,6 +4,9 @@
 #ifndef TS_CORE_MOVES_H
 #define TS_CORE_MOVES_H
 
+#include <math.h>
+
+#include "rng.h"
 #include "vesicle.h"
 
 /* Outcome details of the last move, for tests. */
@@ -13,7 +16,27 @@ typedef struct ts_move_info {
     double dx[3];
 } ts_move_info;
 
-/* One vertex-move attempt on vertex i with a displacement drawn from rng (reference-model.md §5). */
+/* The vertex move's proposal (reference §5.1): radius uniform in [0, stepsize], isotropic direction.
+ * The direction by Marsaglia's method (Ann. Math. Stat. 43, 645, 1972) instead of the reference's
+ * angles: a point (u1, u2) uniform in the unit disc, s = u1^2 + u2^2, gives the unit vector
+ * (2 u1 sqrt(1 - s), 2 u2 sqrt(1 - s), 1 - 2 s), uniform on the sphere, without sin and cos. */
+static inline void ts_move_proposal(ts_rng *rng, double stepsize, double dx[3])
+{
+    const double r = stepsize * ts_rng_uniform(rng);
+    double u1, u2, s;
+    do {
+        u1 = 2.0 * ts_rng_uniform(rng) - 1.0;
+        u2 = 2.0 * ts_rng_uniform(rng) - 1.0;
+        s = u1 * u1 + u2 * u2;
+    } while (s >= 1.0);
+    const double q = 2.0 * sqrt(1.0 - s);
+    dx[0] = r * (u1 * q);
+    dx[1] = r * (u2 * q);
+    dx[2] = r * (1.0 - 2.0 * s);
+}
+
+/* One vertex-move attempt on vertex i with a displacement drawn from rng (ts_move_proposal,
+ * reference-model.md §5). */
 ts_move_result ts_move_vertex(ts_vesicle *v, int32_t i, ts_rng *rng, ts_move_info *info);
 
 /* The same with a given displacement; u is the uniform for Metropolis (used only if dE > 0; pass a
