@@ -172,18 +172,25 @@ typedef struct trial {
     vsum v[MAXV + 1];                  /* 0: i; 1 + j: ring[j] */
 } trial;
 
+/* The bond-length test of a move of i to y (1: every bond in (1, dmax]). */
+TS_INLINE int bonds_ok(const proto *P, int32_t i, const double y[3])
+{
+    int bad = 0;
+    for (int j = 0; j < P->nn[i]; j++) {
+        const double *q = P->x[P->ring[i][j]];
+        const double a = q[0] - y[0], b = q[1] - y[1], c = q[2] - y[2];
+        const double d2 = a * a + b * b + c * c;
+        bad |= (d2 < 1.0) | (d2 > P->dmax2);
+    }
+    return !bad;
+}
+
 /* 0: bond length out of range (nothing evaluated); 1: evaluated, *dE set; -1: degenerate. */
 TS_HOT static int proto_eval(const proto *P, int32_t i, const double y[3], trial *T, double *dE)
 {
     const int n = P->nn[i];
     const int32_t *r = P->ring[i];
-    int bad = 0;
-    for (int j = 0; j < n; j++) {
-        const double *q = P->x[r[j]];
-        const double a = q[0] - y[0], b = q[1] - y[1], c = q[2] - y[2];
-        const double d2 = a * a + b * b + c * c;
-        bad |= (d2 < 1.0) | (d2 > P->dmax2);
-    }
+    const int bad = !bonds_ok(P, i, y);
     if (bad) return 0;
     int ok = 1;
     for (int j = 0; j < n; j++) {
@@ -301,13 +308,7 @@ TS_INLINE int proto_eval4_x(const proto *P, int32_t i, const double y[3], trial4
 {
     const int n = P->nn[i];
     const int32_t *r = P->ring[i];
-    int bad = 0;
-    for (int j = 0; j < n; j++) {
-        const double *q = P->x[r[j]];
-        const double a = q[0] - y[0], b = q[1] - y[1], c = q[2] - y[2];
-        const double d2 = a * a + b * b + c * c;
-        bad |= (d2 < 1.0) | (d2 > P->dmax2);
-    }
+    const int bad = !bonds_ok(P, i, y);
     if (early_exit && bad) return 0;
     int ok = 1;
     for (int j0 = 0; j0 < n; j0 += 4) {
@@ -388,19 +389,6 @@ TS_HOT static long proto_sweep(proto *P, ts_rng *rng, double step, trial *T, tri
         else proto_commit(P, i, y, T);
     }
     return evaluated;
-}
-
-/* The bond-length test of a move of i to y (1: every bond in (1, dmax]). */
-TS_INLINE int bonds_ok(const proto *P, int32_t i, const double y[3])
-{
-    int bad = 0;
-    for (int j = 0; j < P->nn[i]; j++) {
-        const double *q = P->x[P->ring[i][j]];
-        const double a = q[0] - y[0], b = q[1] - y[1], c = q[2] - y[2];
-        const double d2 = a * a + b * b + c * c;
-        bad |= (d2 < 1.0) | (d2 > P->dmax2);
-    }
-    return !bad;
 }
 
 /* True if the moves of a and b do not read what the other writes: their closed rings are disjoint. */
