@@ -1199,17 +1199,32 @@ TS_INLINE void ahead_vertex_bonds(const ts_vesicle *v, int32_t i)
     }
 }
 
+/* The sweep draws the proposals of PROPOSAL_BLOCK vertices at once, then moves them in index order
+ * (each move draws its Metropolis uniform as it goes). A proposal does not depend on the state, so
+ * drawing it earlier leaves every move's law as it was; only the order of the draws in the stream
+ * changes (new trajectories in round 11, the same ensemble: unit.slow_equivalence). It takes the
+ * proposal's chain of draws and its square root off the path to the bond-length test, whose branch
+ * can then resolve early: 1.035-1.062x the sweep at nshell 30 (docs/performance.md, round 11). */
+enum { PROPOSAL_BLOCK = 256 };
+
 TS_HOT void ts_move_vertices(ts_vesicle *v, ts_rng *rng)
 {
     const int32_t nv = v->m.nv;
-    if (!v->look_ahead) {
-        for (int32_t i = 0; i < nv; i++) ts_move_vertex(v, i, rng, NULL);
-        return;
-    }
-    for (int32_t i = 0; i < nv; i++) {
-        if (i + 2 * VERTEX_AHEAD < nv) ahead_vertex_rows(v, i + 2 * VERTEX_AHEAD);
-        if (i + VERTEX_AHEAD < nv) ahead_vertex_move(v, i + VERTEX_AHEAD);
-        if (i + VERTEX_AHEAD / 2 < nv) ahead_vertex_bonds(v, i + VERTEX_AHEAD / 2);
-        ts_move_vertex(v, i, rng, NULL);
+    const double step = v->p.stepsize;
+    double dx[PROPOSAL_BLOCK][3];
+    for (int32_t i0 = 0; i0 < nv; i0 += PROPOSAL_BLOCK) {
+        const int32_t n = nv - i0 < PROPOSAL_BLOCK ? nv - i0 : PROPOSAL_BLOCK;
+        for (int32_t k = 0; k < n; k++) ts_move_proposal(rng, step, dx[k]);
+        if (!v->look_ahead) {
+            for (int32_t k = 0; k < n; k++) vertex_move(v, i0 + k, dx[k], rng, 0.0, NULL);
+            continue;
+        }
+        for (int32_t k = 0; k < n; k++) {
+            const int32_t i = i0 + k;
+            if (i + 2 * VERTEX_AHEAD < nv) ahead_vertex_rows(v, i + 2 * VERTEX_AHEAD);
+            if (i + VERTEX_AHEAD < nv) ahead_vertex_move(v, i + VERTEX_AHEAD);
+            if (i + VERTEX_AHEAD / 2 < nv) ahead_vertex_bonds(v, i + VERTEX_AHEAD / 2);
+            vertex_move(v, i, dx[k], rng, 0.0, NULL);
+        }
     }
 }

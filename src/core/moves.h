@@ -49,8 +49,10 @@ ts_move_result ts_move_flip(ts_vesicle *v, int32_t b, ts_rng *rng, ts_move_info 
 /* The same with the uniform u for Metropolis given (as ts_move_vertex_by). */
 ts_move_result ts_move_flip_u(ts_vesicle *v, int32_t b, double u, ts_move_info *info);
 
-/* The sweep's vertex moves: ts_move_vertex on every vertex in index order. With v->look_ahead, it
- * also prefetches the data of the moves ahead (moves.c); the results are the same either way. */
+/* The sweep's vertex moves: one move of every vertex in index order, as ts_move_vertex does it, except
+ * that the proposals (ts_move_proposal) of a block of vertices are drawn before the block's moves
+ * (moves.c), so the stream of draws is not that of ts_move_vertex called vertex by vertex. With
+ * v->look_ahead, it also prefetches the data of the moves ahead; the results are the same either way. */
 void ts_move_vertices(ts_vesicle *v, ts_rng *rng);
 
 /* The sweep's flip attempts: `attempts` times a bond drawn uniformly from rng (ts_rng_uniform_int) and

@@ -14,7 +14,8 @@
  *    the independent energy (exact_model.h): at u = exp(-dE)(1 + 1e-7) the kernel rejects, at
  *    exp(-dE)(1 - 1e-7) it accepts, and the same for the reverse move from y with -dE. Then
  *    a(x->y)/a(y->x) = exp(-(E(y) - E(x))) = P(y)/P(x): detailed balance;
- *  - flip_balance: the same for bond flips on random bonds: the flip is allowed exactly when the
+ *  - flip_balance: the same for bond flips on random bonds (4000 per state, states from seeds 9, 10, ...
+ *    until at least 150 flips were allowed and 10 of them changed a binding energy): the flip is allowed exactly when the
  *    documented tests allow it (valences stay in [4, 10], the new bond at most dmax, the opposite vertices
  *    not yet neighbours), the reverse of the flip of bond b is the flip of the same bond b (so, with the
  *    bond drawn uniformly, q is the same both ways) and it restores the rings, and both acceptances are
@@ -261,19 +262,21 @@ static bool flip_threshold(ts_vesicle *v, int32_t b, double dE)
     return ts_move_flip_u(v, b, dE < -1e-6 ? 1.0 : -1.0, NULL) == TS_MOVE_ACCEPTED;
 }
 
-static void flip_balance(void)
+/* Bond flips on random bonds of one state (seed): adds to the counts c[7] = tried, allowed, binding
+ * changed, test mismatches, topology errors, forward and reverse acceptance wrong. */
+static void flip_balance_state(uint64_t seed, long c[7])
 {
-    ts_rng *rng = ts_rng_create(9);
+    ts_rng *rng = ts_rng_create(seed);
     ts_vesicle v;
     make_state(&v, rng, 0.0);
-    xm_ctx c = {&v, -1, {0, 0, 0}};
+    xm_ctx x = {&v, -1, {0, 0, 0}};
     long tried = 0, allowed = 0, mismatch = 0, fwd_bad = 0, rev_bad = 0, topo_bad = 0, binding = 0;
     for (int t = 0; t < 4000; t++) {
         const int32_t b = (int32_t)ts_rng_uniform_int(rng, (uint32_t)v.m.nb);
         int32_t q[4];
         const bool ok = flip_allowed(&v, b, q);
         tried++;
-        const double EA = xm_total_energy(&c);
+        const double EA = xm_total_energy(&x);
         const ts_move_result r = ts_move_flip_u(&v, b, -1.0, NULL);
         if (!ok) {
             mismatch += r == TS_MOVE_ACCEPTED;
@@ -286,7 +289,7 @@ static void flip_balance(void)
             continue;
         }
         topo_bad += !bond_is(&v, b, q[2], q[3]);
-        const double dE = xm_total_energy(&c) - EA;
+        const double dE = xm_total_energy(&x) - EA;
         binding += xm_binding(&v, q[2], q[3]) != 0 || xm_binding(&v, q[0], q[1]) != 0;
         /* at y: the reverse (the same bond) must be allowed with acceptance min(1, exp(dE)) */
         int32_t qr[4];
@@ -306,18 +309,32 @@ static void flip_balance(void)
         CHECK(ts_move_flip_u(&v, b, -1.0, NULL) == TS_MOVE_ACCEPTED); /* and back to x */
     }
     const char *why;
+    CHECK(ts_vesicle_check_caches(&v, &why) == 0);
+    CHECK(ts_mesh_validate(&v.m, &why) == 0);
+    const long add[7] = {tried, allowed, binding, mismatch, topo_bad, fwd_bad, rev_bad};
+    for (int k = 0; k < 7; k++) c[k] += add[k];
+    ts_vesicle_free(&v);
+    ts_rng_destroy(rng);
+}
+
+/* States from seeds 9, 10, ... until enough flips were allowed and enough of them changed a binding
+ * energy (at most 12 states): how many a state offers depends on where its CMC sit. 4000 attempts
+ * give 68-153 allowed flips and 0-22 with the binding changed, by seed; about half the states have
+ * none whose binding changes. */
+static void flip_balance(void)
+{
+    long c[7] = {0, 0, 0, 0, 0, 0, 0};
+    int states = 0;
+    for (uint64_t seed = 9; states < 12 && (c[1] <= 150 || c[2] <= 10); seed++, states++) flip_balance_state(seed, c);
+    fprintf(stderr, "  %d states\n", states);
     fprintf(stderr,
             "  flips: %ld tried, %ld allowed (%ld with binding changed), test mismatches %ld, topology %ld, forward "
             "acceptance wrong %ld, reverse wrong %ld\n",
-            tried, allowed, binding, mismatch, topo_bad, fwd_bad, rev_bad);
-    CHECK(allowed > 150 && binding > 10);
-    CHECK_MSG(mismatch == 0 && topo_bad == 0, "flip tests or topology: %ld, %ld", mismatch, topo_bad);
-    CHECK_MSG(fwd_bad == 0 && rev_bad == 0, "flip acceptance differs from min(1, exp(-dE)): %ld forward, %ld reverse",
-              fwd_bad, rev_bad);
-    CHECK(ts_vesicle_check_caches(&v, &why) == 0);
-    CHECK(ts_mesh_validate(&v.m, &why) == 0);
-    ts_vesicle_free(&v);
-    ts_rng_destroy(rng);
+            c[0], c[1], c[2], c[3], c[4], c[5], c[6]);
+    CHECK(c[1] > 150 && c[2] > 10);
+    CHECK_MSG(c[3] == 0 && c[4] == 0, "flip tests or topology: %ld, %ld", c[3], c[4]);
+    CHECK_MSG(c[5] == 0 && c[6] == 0, "flip acceptance differs from min(1, exp(-dE)): %ld forward, %ld reverse", c[5],
+              c[6]);
 }
 
 static void active_rule(void)

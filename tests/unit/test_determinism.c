@@ -60,8 +60,8 @@ static void golden_hash(void)
 {
     uint64_t passive = run(42, 50, 0.0), active = run(42, 50, 1.0);
     fprintf(stderr, "  passive %016llx active %016llx\n", (unsigned long long)passive, (unsigned long long)active);
-    CHECK(passive == 0xf3cf38184f2acbcbull);
-    CHECK(active == 0x784a4173b320fda6ull);
+    CHECK(passive == 0x07de041440303722ull);
+    CHECK(active == 0xb85061815f482246ull);
 }
 
 static void same_seed_same_bits(void)
@@ -86,7 +86,7 @@ static void look_ahead_changes_nothing(void)
         const uint64_t h_off = run_ahead(cases[c].seed, cases[c].sweeps, cases[c].f, 0, &off);
         CHECK_MSG(h_on == h_off && on == off, "case %zu: the look-ahead changed the run", c);
     }
-    CHECK(run_ahead(42, 50, 0.0, 1, NULL) == 0xf3cf38184f2acbcbull);
+    CHECK(run_ahead(42, 50, 0.0, 1, NULL) == 0x07de041440303722ull);
     /* and it is on exactly from TS_LOOK_AHEAD_MIN_NV vertices: nshell 48 and 49 bracket 12000 */
     for (int ns = 48; ns <= 49; ns++) {
         ts_params p;
