@@ -372,13 +372,17 @@ TS_HOT static void proto_commit4(proto *P, int32_t i, const double y[3], const t
 }
 
 /* One prototype sweep (Metropolis at T = 1), with the scalar kernel (T) or the four-lane one (T4);
- * the core's proposal. Returns the number of evaluated attempts. */
+ * the core's proposal, drawn 256 vertices at a time as ts_move_vertices does. Returns the number of
+ * evaluated attempts. */
 TS_HOT static long proto_sweep(proto *P, ts_rng *rng, double step, trial *T, trial4 *T4)
 {
     long evaluated = 0;
+    double d[256][3];
     for (int32_t i = 0; i < P->nv; i++) {
-        double dx[3], y[3], dE;
-        ts_move_proposal(rng, step, dx);
+        if (i % 256 == 0)
+            for (int32_t k = i; k < P->nv && k < i + 256; k++) ts_move_proposal(rng, step, d[k - i]);
+        const double *dx = d[i % 256];
+        double y[3], dE;
         for (int k = 0; k < 3; k++) y[k] = P->x[i][k] + dx[k];
         const int e = T4 ? proto_eval4(P, i, y, T4, &dE) : proto_eval(P, i, y, T, &dE);
         if (e == 0) continue;
