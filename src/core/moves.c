@@ -1204,7 +1204,8 @@ TS_INLINE void ahead_vertex_bonds(const ts_vesicle *v, int32_t i)
  * drawing it earlier leaves every move's law as it was; only the order of the draws in the stream
  * changes (new trajectories in round 11, the same ensemble: unit.slow_equivalence). It takes the
  * proposal's chain of draws and its square root off the path to the bond-length test, whose branch
- * can then resolve early: 1.035-1.062x the sweep at nshell 30 (docs/performance.md, round 11). */
+ * can then resolve early: 1.035-1.062x the sweep at nshell 30 against the same code without it
+ * (docs/performance.md, round 11). */
 enum { PROPOSAL_BLOCK = 256 };
 
 TS_HOT void ts_move_vertices(ts_vesicle *v, ts_rng *rng)
