@@ -371,6 +371,13 @@ TS_HOT static void proto_commit4(proto *P, int32_t i, const double y[3], const t
     for (int j = 0; j < n; j++) P->vs[r[j]] = T->v[j + 1];
 }
 
+/* Metropolis at T = 1 with the core's draw rule (a uniform only when dE >= 0); a non-finite dE is
+ * rejected. */
+static inline bool metropolis_accepts(double dE, ts_rng *rng)
+{
+    return isfinite(dE) && !(dE >= 0 && exp(-dE) < ts_rng_uniform(rng));
+}
+
 /* One prototype sweep (Metropolis at T = 1), with the scalar kernel (T) or the four-lane one (T4);
  * the core's proposal, drawn 256 vertices at a time as ts_move_vertices does. Returns the number of
  * evaluated attempts. */
@@ -387,8 +394,7 @@ TS_HOT static long proto_sweep(proto *P, ts_rng *rng, double step, trial *T, tri
         const int e = T4 ? proto_eval4(P, i, y, T4, &dE) : proto_eval(P, i, y, T, &dE);
         if (e == 0) continue;
         evaluated++;
-        if (e < 0 || !isfinite(dE)) continue;
-        if (dE >= 0 && exp(-dE) < ts_rng_uniform(rng)) continue;
+        if (e < 0 || !metropolis_accepts(dE, rng)) continue;
         if (T4) proto_commit4(P, i, y, T4);
         else proto_commit(P, i, y, T);
     }
@@ -414,13 +420,18 @@ static bool independent(const proto *P, int32_t a, int32_t b)
 TS_HOT static long proto_sweep4_pairs(proto *P, ts_rng *rng, double step, trial4 *T, trial4 *U)
 {
     long evaluated = 0;
-    const int32_t half = P->nv / 2;
-    for (int32_t i = 0; i < half + (P->nv & 1); i++) {
+    const int32_t half = P->nv / 2, npairs = half + (P->nv & 1);
+    double d[128][2][3]; /* the proposals of 128 pairs, drawn ahead as the other sweeps do */
+    for (int32_t i = 0; i < npairs; i++) {
         const int32_t a = i, b = i + half;
-        const bool two = b < P->nv && b != a && independent(P, a, b);
-        double dxa[3], dxb[3] = {0, 0, 0}, ya[3], yb[3] = {0, 0, 0}, dEa = 0, dEb = 0;
-        ts_move_proposal(rng, step, dxa);
-        if (b < P->nv && b != a) ts_move_proposal(rng, step, dxb);
+        const bool has_b = b < P->nv && b != a, two = has_b && independent(P, a, b);
+        if (i % 128 == 0)
+            for (int32_t k = i; k < npairs && k < i + 128; k++) {
+                ts_move_proposal(rng, step, d[k - i][0]);
+                if (k + half < P->nv && k + half != k) ts_move_proposal(rng, step, d[k - i][1]);
+            }
+        const double *dxa = d[i % 128][0], *dxb = d[i % 128][1];
+        double ya[3], yb[3], dEa = 0, dEb = 0;
         for (int k = 0; k < 3; k++) ya[k] = P->x[a][k] + dxa[k];
         int ea, eb = 0;
         if (two) {
@@ -434,14 +445,14 @@ TS_HOT static long proto_sweep4_pairs(proto *P, ts_rng *rng, double step, trial4
             ea = proto_eval4(P, a, ya, T, &dEa);
         }
         evaluated += ea != 0;
-        if (ea == 1 && isfinite(dEa) && !(dEa >= 0 && exp(-dEa) < ts_rng_uniform(rng))) proto_commit4(P, a, ya, T);
-        if (b >= P->nv || b == a) continue;
+        if (ea == 1 && metropolis_accepts(dEa, rng)) proto_commit4(P, a, ya, T);
+        if (!has_b) continue;
         if (!two) {
             for (int k = 0; k < 3; k++) yb[k] = P->x[b][k] + dxb[k];
             eb = proto_eval4(P, b, yb, U, &dEb);
         }
         evaluated += eb != 0;
-        if (eb == 1 && isfinite(dEb) && !(dEb >= 0 && exp(-dEb) < ts_rng_uniform(rng))) proto_commit4(P, b, yb, U);
+        if (eb == 1 && metropolis_accepts(dEb, rng)) proto_commit4(P, b, yb, U);
     }
     return evaluated;
 }
